@@ -1,0 +1,26 @@
+# One helper makes every module library: glassgrind_<name>, aliased
+# glassgrind::<name>, with its public headers in <name>/include and its
+# sources globbed from <name>/src.
+add_library(glassgrind_warnings INTERFACE)
+add_library(glassgrind::warnings ALIAS glassgrind_warnings)
+target_compile_options(glassgrind_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${GLASSGRIND_WERROR}>:-Werror>)
+if(GLASSGRIND_SANITIZE)
+  target_compile_options(glassgrind_warnings INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(glassgrind_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# glassgrind_module(<name> [PUBLIC deps...] [PRIVATE deps...])
+function(glassgrind_module name)
+  cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+  add_library(glassgrind_${name} STATIC ${sources})
+  add_library(glassgrind::${name} ALIAS glassgrind_${name})
+  target_include_directories(glassgrind_${name} PUBLIC
+    "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_link_libraries(glassgrind_${name}
+    PUBLIC ${ARG_PUBLIC}
+    PRIVATE glassgrind::warnings ${ARG_PRIVATE})
+  set_target_properties(glassgrind_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()

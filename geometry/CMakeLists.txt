@@ -1,0 +1,1 @@
+glassgrind_module(geometry PUBLIC Eigen3::Eigen fmt::fmt)

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+#include <glassgrind/geometry/error.hpp>
+#include <glassgrind/geometry/segment.hpp>
+
+#include <string>
+#include <vector>
+
+namespace glassgrind::geometry {
+
+/// Contour closure tolerance (mm): the end of the last move must meet the start
+/// of the first within this.
+inline constexpr double closure_tolerance_mm = 1e-3;
+
+/// Where each segment came from in its source file (for messages).
+struct SegmentOrigin {
+  int line = 0;
+  int column = 0;
+};
+
+/// A closed loop of segments, each starting where the previous one ends.
+struct Contour {
+  std::vector<Segment> segments;
+  std::vector<SegmentOrigin> origins;  ///< same size as segments, or empty
+  std::string source;                  ///< file name for messages
+
+  /// Signed enclosed area (mm²), positive for counter-clockwise loops.
+  double signed_area_mm2() const;
+  bool is_ccw() const { return signed_area_mm2() > 0.0; }
+  double length_mm() const;
+  /// The same loop traversed the other way (origins follow their segments).
+  Contour reversed() const;
+  /// Axis-aligned bounds {min, max}.
+  std::pair<Vec2, Vec2> bounds() const;
+  /// Location of segment i for messages.
+  SourceLocation location_of(std::size_t i) const;
+};
+
+/// Checks that c is a usable closed contour: not empty, each segment joins the
+/// next within closure_tolerance_mm (the joints are snapped exactly), no
+/// segment shorter than length_tolerance_mm, non-zero area and no
+/// self-intersection. Throws Error naming the gap or the crossing segments.
+void validate_closed(Contour& c);
+
+/// Polygon vertices of the whole contour (closed; last vertex != first).
+std::vector<Vec2> polygonize(const Contour& c, double chord_tolerance_mm);
+
+}  // namespace glassgrind::geometry

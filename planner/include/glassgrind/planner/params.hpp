@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+#include <glassgrind/geometry/error.hpp>
+
+#include <string>
+#include <string_view>
+
+namespace glassgrind::planner {
+
+/// Convex-corner transition strategy.
+enum class Strategy {
+  four_arc,  ///< the paper's four tangent arcs (eqs 2-27), the default
+  pivot,     ///< an arc of radius R_T about the corner point (G41/G42 behaviour)
+  extend,    ///< offset lines extended to their intersection P, with a stop there
+};
+std::string_view to_string(Strategy s);
+/// Parses "four-arc", "pivot" or "extend"; throws Error otherwise.
+Strategy parse_strategy(std::string_view text, SourceLocation where = {});
+
+/// Which tangential acceleration the feed planner uses.
+enum class AccelModel {
+  paper,  ///< sqrt(a_x² + a_y²), as the paper's eq 19 does
+  axis,   ///< min(a_x, a_y), so no axis can exceed its limit on a line
+};
+std::string_view to_string(AccelModel m);
+AccelModel parse_accel_model(std::string_view text, SourceLocation where = {});
+
+/// The grinding wheel.
+struct Wheel {
+  double radius_mm = 75.0;  ///< R_T
+  void validate() const;    ///< throws Error if not > 0
+};
+
+/// The grinding process.
+struct Process {
+  double depth_mm = 0.13;               ///< d_c, the scheduled grinding depth
+  double glass_thickness_mm = 12.0;     ///< T_g, turns removed area into volume
+  void validate() const;
+};
+
+/// The machine's limits and interpolator.
+struct Machine {
+  double v_max_mm_per_s = 60.0;          ///< maximum feed (3600 mm/min)
+  double accel_x_mm_per_s2 = 50.0;       ///< a_x
+  double accel_y_mm_per_s2 = 50.0;       ///< a_y
+  double jerk_limit_mm_per_s3 = 0.0;     ///< optional per-axis jerk limit; 0 = none
+  double period_s = 0.001;               ///< interpolation period T_s
+  void validate() const;
+};
+
+/// Planner options.
+struct PlannerOptions {
+  Strategy strategy = Strategy::four_arc;
+  AccelModel accel_model = AccelModel::paper;
+  double aux_line_mm = 10.0;              ///< L_e of eqs 28-29
+  double tangent_tolerance_rad = 1e-3;    ///< joints turning less are tangent
+  double pivot_min_turn_rad = 0.05;       ///< pivot: smaller convex turns are extended
+  double lead_in_mm = 5.0;                ///< radial approach from outside the blank
+  /// Fraction of the available angle (π/2 − φ) that θ1 may take when the
+  /// paper's construction has no solution (the fallback, see four_arc.hpp).
+  double fallback_theta1_fraction = 0.5;
+  void validate() const;
+};
+
+/// Everything the planner needs.
+struct PlanParams {
+  Wheel wheel;
+  Process process;
+  Machine machine;
+  PlannerOptions planner;
+  /// Validates every part; throws Error naming the offending parameter.
+  void validate() const;
+  /// Tangential acceleration used for acc/dec along the path (mm/s²).
+  double path_accel_mm_per_s2() const;
+};
+
+}  // namespace glassgrind::planner

@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Material removal on a polygon workpiece. CGAL stays behind this interface:
+// nothing here names a CGAL type.
+#include <glassgrind/geometry/contour.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace glassgrind::removal {
+
+using geometry::Vec2;
+
+/// Largest chord error allowed when arcs are turned into polygon edges (mm).
+inline constexpr double default_chord_tolerance_mm = 1e-4;
+
+/// A convex corner tip of the finished part, for tip clearance and the final
+/// corner analysis.
+struct CornerTip {
+  int id = 0;             ///< corner number (1-based), as in the plan
+  Vec2 q = Vec2::Zero();  ///< corner point Q
+  Vec2 in_dir = Vec2::Zero();   ///< unit direction of the edge arriving at Q
+  Vec2 out_dir = Vec2::Zero();  ///< unit direction of the edge leaving Q
+  double design_angle_rad = 0.0;  ///< interior angle 2φ
+};
+
+/// What the workpiece is made of.
+struct WorkpieceSpec {
+  geometry::Contour part;                  ///< final contour (any orientation)
+  std::optional<geometry::Contour> blank;  ///< raw glass; default: part dilated by stock, mitred
+  double stock_mm = 0.13;                  ///< d_c, used when blank is not given
+  double wheel_radius_mm = 75.0;           ///< R_T
+  double chord_tolerance_mm = default_chord_tolerance_mm;
+  std::vector<CornerTip> tips;             ///< convex corner tips
+  /// Throws Error on a non-positive stock, radius or tolerance.
+  void validate() const;
+};
+
+/// The depth metrics of one interpolation cycle (DESIGN.md, "Depth metrics").
+struct CycleMetrics {
+  double removed_area_mm2 = 0.0;  ///< ΔA_k
+  double h_eq_mm = 0.0;           ///< ΔA_k / |c_k − c_(k−1)|, 0 when the wheel stands still
+  double a_e_mm = 0.0;            ///< radial depth of cut along the path normal
+  double contact_arc_mm = 0.0;    ///< length of the wheel circle in contact with stock
+  double tip_clearance_mm = 0.0;  ///< |c − Q| − R_T to the nearest tip (NaN if none)
+  double tip_distance_mm = 0.0;   ///< |c − Q| to the nearest tip (the paper's Fig 10)
+  int nearest_tip = -1;           ///< index into WorkpieceSpec::tips
+  double overcut_mm = 0.0;        ///< max(0, R_T − distance(c, part))
+};
+
+/// Deviation of the ground edge from the part at one station of the contour.
+struct DeviationSample {
+  double s_mm = 0.0;         ///< arc length along the part contour
+  Vec2 p = Vec2::Zero();     ///< point on the part contour
+  double undercut_mm = 0.0;  ///< stock left standing along the outward normal
+  double overcut_mm = 0.0;   ///< depth ground into the part
+};
+
+/// Final state of one convex corner.
+struct CornerShape {
+  int id = 0;
+  double stock_near_tip_mm2 = 0.0;   ///< remaining stock within 2 mm of Q
+  double angle_rad = 0.0;            ///< from lines fitted to the ground edges 5-30 mm from Q
+  double design_angle_rad = 0.0;
+  double angle_error_rad = 0.0;      ///< angle_rad − design_angle_rad
+  double max_undercut_mm = 0.0;      ///< within 2 mm of Q
+};
+
+/// The ground shape after the pass.
+struct FinalShape {
+  double initial_stock_mm2 = 0.0;
+  double removed_mm2 = 0.0;     ///< sum of ΔA over the run
+  double remaining_mm2 = 0.0;   ///< area of the remaining stock polygons
+  double conservation_error_rel = 0.0;  ///< |removed + remaining − initial| / initial
+  double max_undercut_mm = 0.0;
+  double max_overcut_mm = 0.0;
+  std::vector<DeviationSample> deviation;  ///< every ≤ 0.1 mm along the contour
+  std::vector<CornerShape> corners;
+  /// Remaining stock as polygons with holes: outer rings CCW, holes CW.
+  std::vector<std::vector<Vec2>> remaining_rings;
+  std::vector<Vec2> part_polygon;   ///< the part as polygonised
+  std::vector<Vec2> blank_polygon;  ///< outer ring of the blank
+};
+
+/// Which engine to run.
+enum class EngineKind {
+  reference,  ///< a CGAL Boolean of the disc every cycle: slow, the oracle
+  fast,       ///< the production engine
+};
+std::string_view to_string(EngineKind k);
+
+/// A removal engine: fed one wheel-centre position per cycle, in order.
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  /// Moves the wheel to centre c (mm) with velocity v (mm/s) at the end of a
+  /// cycle of length dt_s, removes what the disc covers, returns the metrics.
+  /// The first call places the wheel (what it covers there is removed too).
+  /// Throws Error (with the cycle number and position) if the geometry kernel fails.
+  virtual CycleMetrics step(const Vec2& c, const Vec2& v, double dt_s) = 0;
+  /// Finishes the pass and measures the ground shape.
+  virtual FinalShape finish() = 0;
+  virtual EngineKind kind() const = 0;
+};
+
+/// Creates an engine on a fresh workpiece. Throws Error if the spec is invalid
+/// or the blank does not contain the part.
+std::unique_ptr<Engine> make_engine(EngineKind kind, const WorkpieceSpec& spec);
+
+}  // namespace glassgrind::removal

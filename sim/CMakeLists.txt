@@ -1,0 +1,1 @@
+glassgrind_module(sim PUBLIC glassgrind::planner glassgrind::removal)

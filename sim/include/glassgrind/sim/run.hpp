@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+#include <glassgrind/removal/removal.hpp>
+#include <glassgrind/sim/kinematics.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace glassgrind::sim {
+
+/// Removal statistics of one corner transition (A to E).
+struct CornerRemoval {
+  int corner = -1;
+  double max_h_eq_mm = 0.0, max_a_e_mm = 0.0;
+  double min_tip_clearance_mm = 0.0;   ///< over the transition
+  double tip_clearance_at_a_mm = 0.0, tip_clearance_at_c_mm = 0.0,
+         tip_clearance_at_e_mm = 0.0;
+  double tip_contact_length_mm = 0.0;  ///< path length with the wheel on the tip (clearance ≤ 1 µm)
+  double removed_mm2 = 0.0;
+};
+
+/// Options of a full simulation.
+struct RunOptions {
+  removal::EngineKind engine = removal::EngineKind::fast;
+  std::optional<geometry::Contour> blank;  ///< raw glass; default: part dilated by d_c
+  bool with_removal = true;
+};
+
+/// Everything a simulation produced: plan, samples, removal, summaries.
+struct RunResult {
+  planner::ToolPath path;
+  Samples samples;
+  std::vector<removal::CycleMetrics> metrics;  ///< one per sample (empty without removal)
+  KinematicReport kinematics;
+  std::vector<CornerRemoval> corner_removal;
+  removal::FinalShape shape;
+  double wall_time_removal_s = 0.0;
+};
+
+/// Plans nothing: interpolates path, checks the kinematics and runs material
+/// removal over the samples. Throws Error on kernel failures (cycle, position).
+RunResult run(const planner::ToolPath& path, const RunOptions& options = {});
+
+}  // namespace glassgrind::sim

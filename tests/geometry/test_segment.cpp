@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <glassgrind/geometry/contour.hpp>
+#include <glassgrind/geometry/intersect.hpp>
+
+#include <catch2/catch.hpp>
+
+using namespace glassgrind::geometry;
+
+TEST_CASE("an arc is parametrised by arc length", "[geometry][segment]") {
+  const Segment a = Segment::arc(Vec2(0, 0), 10.0, 0.0, pi / 2);
+  CHECK(a.length_mm() == Approx(5 * pi));
+  CHECK((a.point_at(a.length_mm()) - Vec2(0, 10)).norm() < 1e-12);
+  CHECK((a.tangent_at(0) - Vec2(0, 1)).norm() < 1e-12);
+  CHECK(a.curvature_per_mm() == Approx(0.1));
+  const Segment r = a.reversed();
+  CHECK((r.start - a.end).norm() < 1e-12);
+  CHECK((r.tangent_at(0) - Vec2(1, 0)).norm() < 1e-12);
+  CHECK(r.curvature_per_mm() == Approx(-0.1));
+}
+
+TEST_CASE("polygonised arcs keep the chord error", "[geometry][segment]") {
+  const Segment a = Segment::arc(Vec2(1, 2), 500.0, 0.3, 1.2);
+  const auto pts = polygonize(a, 1e-4);
+  double worst = 0;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const Vec2 mid = 0.5 * (pts[i] + pts[i + 1]);
+    worst = std::max(worst, 500.0 - (mid - a.center).norm());
+  }
+  CHECK(worst <= 1e-4);
+  CHECK(worst > 0.5e-4);  // not wastefully fine
+}
+
+TEST_CASE("a contour's signed area is exact with arcs", "[geometry][contour]") {
+  Contour c;
+  c.segments.push_back(Segment::arc_through(Vec2(10, 0), Vec2(-10, 0), Vec2(0, 0), true));
+  c.segments.push_back(Segment::line(Vec2(-10, 0), Vec2(10, 0)));
+  validate_closed(c);
+  CHECK(c.signed_area_mm2() == Approx(50 * pi));
+  CHECK(c.reversed().signed_area_mm2() == Approx(-50 * pi));
+}
+
+TEST_CASE("contour validation names gaps and crossings", "[geometry][contour]") {
+  Contour c;
+  c.source = "part.ngc";
+  c.segments = {Segment::line({0, 0}, {10, 0}), Segment::line({10, 0}, {10, 10}),
+                Segment::line({10, 10}, {0, 0.5})};
+  c.origins = {{3, 1}, {4, 1}, {5, 1}};
+  REQUIRE_THROWS_WITH(validate_closed(c), Catch::Contains("part.ngc:5:1") &&
+                                              Catch::Contains("gap of 0.5000 mm"));
+  Contour bow;
+  bow.segments = {Segment::line({0, 0}, {10, 10}), Segment::line({10, 10}, {10, 0}),
+                  Segment::line({10, 0}, {0, 10}), Segment::line({0, 10}, {0, 0})};
+  REQUIRE_THROWS_WITH(validate_closed(bow), Catch::Contains("intersects itself at (5.0000, 5.0000)"));
+}
+
+TEST_CASE("circle intersections", "[geometry][intersect]") {
+  const auto p = intersect_circles(Vec2(0, 0), 5, Vec2(8, 0), 5);
+  REQUIRE(p.size() == 2);
+  CHECK(p[0].x() == Approx(4));
+  CHECK(std::abs(p[0].y()) == Approx(3));
+  const auto l = intersect_line_circle(Vec2(-10, 3), Vec2(1, 0), Vec2(0, 0), 5);
+  REQUIRE(l.size() == 2);
+  CHECK(l[0].x() == Approx(-4));
+  CHECK(l[1].x() == Approx(4));
+}
