@@ -3,6 +3,7 @@
 #include <glassgrind/geometry/contour.hpp>
 #include <glassgrind/planner/params.hpp>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,9 @@ struct Move {
   int source_segment = -1;  ///< contour element this move compensates, -1 if none
   double v_limit_mm_per_s = 0.0;  ///< cap: v_max, centripetal limit, v_trans
   bool stop_at_end = false;       ///< exact stop (non-tangent joint) at the end
+  /// Speed cap at the start of the move (mm/s): the four-arc approach speed at
+  /// A, lower than v_max only in the fallback; infinity when there is none.
+  double entry_cap_mm_per_s = std::numeric_limits<double>::infinity();
   SpeedProfile profile;           ///< filled by the feed planner
 };
 
@@ -96,7 +100,10 @@ struct CornerRecord {
                  e = geometry::Vec2::Zero();  ///< points A-E (extend: C = P)
   bool fallback = false;  ///< θ1 ≥ π/2 − φ: the paper has no solution, see note
   std::string note;       ///< human-readable remark (fallback, reductions)
-  int first_move = -1, last_move = -1;  ///< moves of the transition, inclusive
+  /// Moves of the transition, inclusive; -1 for concave corners, which have
+  /// no transition (the edge ending at the corner has stop_at_end).
+  int first_move = -1, last_move = -1;
+  int joint_move = -1;  ///< the move ending at the corner joint (concave) or the first transition move
 };
 
 /// The planned wheel-centre path: G1-continuous apart from lead-in/out and

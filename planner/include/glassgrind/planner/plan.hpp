@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+#include <glassgrind/planner/toolpath.hpp>
+
+namespace glassgrind::planner {
+
+/// The geometry of one joint between two contour elements, in the direction
+/// of travel of a counter-clockwise contour (glass on the left).
+struct Joint {
+  Convexity convexity = Convexity::tangent;
+  JointKind kind = JointKind::line_line;
+  geometry::Vec2 q = geometry::Vec2::Zero();      ///< corner point Q
+  geometry::Vec2 t_in = geometry::Vec2::Zero();   ///< unit tangent arriving at Q
+  geometry::Vec2 t_out = geometry::Vec2::Zero();  ///< unit tangent leaving Q (eqs 28, 29)
+  double turn_rad = 0.0;  ///< signed turn from t_in to t_out, positive = convex
+  double phi_rad = 0.0;   ///< half interior angle: (π − turn) / 2
+};
+
+/// Classifies the joint where `in` ends and `out` starts, for a CCW contour.
+/// Joints turning by at most tangent_tolerance_rad are tangent.
+Joint classify_joint(const geometry::Segment& in, const geometry::Segment& out,
+                     double tangent_tolerance_rad);
+
+/// The element offset by distance_mm to the right of its direction of travel
+/// (outside a CCW part): lines shift, arcs change radius by ±distance_mm.
+/// Throws Error (at `where`) if a clockwise arc is not larger than the offset.
+geometry::Segment offset_right(const geometry::Segment& seg, double distance_mm,
+                               const SourceLocation& where = {});
+
+/// Plans the wheel-centre path around a closed part contour (either
+/// orientation): radius compensation outside the part, a transition at each
+/// convex corner by params.planner.strategy, concave corners trimmed to the
+/// intersection of the offset elements (exact stop), lead-in and lead-out
+/// radial moves at the middle of the longest line, and the feed plan. A
+/// clockwise contour gives the same path traversed clockwise.
+/// Throws Error if the parameters are invalid, the wheel does not fit a concave
+/// corner or arc, or a corner cannot be served.
+ToolPath plan(const geometry::Contour& part, const PlanParams& params);
+
+/// The feed plan with look-ahead: junction speeds limited by both moves, by
+/// exact stops and by what acc/dec at params.path_accel_mm_per_s2() can reach
+/// over the moves ahead and behind; then one trapezoidal profile per move.
+void plan_feed(ToolPath& path);
+
+}  // namespace glassgrind::planner

@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <glassgrind/planner/params.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace glassgrind::planner {
+
+namespace {
+void require(bool ok, std::string_view key, double value, std::string_view what) {
+  if (!ok) throw Error(fmt::format("{} = {} is out of range: {}", key, value, what));
+}
+bool positive(double v) { return v > 0.0 && std::isfinite(v); }
+}  // namespace
+
+std::string_view to_string(Strategy s) {
+  switch (s) {
+    case Strategy::four_arc: return "four-arc";
+    case Strategy::pivot: return "pivot";
+    case Strategy::extend: return "extend";
+  }
+  return "?";
+}
+
+Strategy parse_strategy(std::string_view t, SourceLocation where) {
+  if (t == "four-arc") return Strategy::four_arc;
+  if (t == "pivot") return Strategy::pivot;
+  if (t == "extend") return Strategy::extend;
+  throw Error(fmt::format("unknown strategy '{}': expected four-arc, pivot or extend", t), where);
+}
+
+std::string_view to_string(AccelModel m) { return m == AccelModel::paper ? "paper" : "axis"; }
+
+AccelModel parse_accel_model(std::string_view t, SourceLocation where) {
+  if (t == "paper") return AccelModel::paper;
+  if (t == "axis") return AccelModel::axis;
+  throw Error(fmt::format("unknown acceleration model '{}': expected paper or axis", t), where);
+}
+
+void Wheel::validate() const {
+  require(positive(radius_mm), "wheel.radius_mm", radius_mm, "must be > 0");
+}
+
+void Process::validate() const {
+  require(positive(depth_mm), "process.depth_mm", depth_mm, "must be > 0");
+  require(positive(glass_thickness_mm), "process.glass_thickness_mm", glass_thickness_mm,
+          "must be > 0");
+}
+
+void Machine::validate() const {
+  require(positive(v_max_mm_per_s), "machine.v_max", v_max_mm_per_s, "must be > 0");
+  require(positive(accel_x_mm_per_s2), "machine.accel_x_mm_per_s2", accel_x_mm_per_s2, "must be > 0");
+  require(positive(accel_y_mm_per_s2), "machine.accel_y_mm_per_s2", accel_y_mm_per_s2, "must be > 0");
+  require(jerk_limit_mm_per_s3 >= 0.0 && std::isfinite(jerk_limit_mm_per_s3),
+          "machine.jerk_limit_mm_per_s3", jerk_limit_mm_per_s3, "must be >= 0 (0 = no limit)");
+  require(positive(period_s) && period_s <= 0.1, "machine.period_s", period_s,
+          "must be > 0 and at most 0.1 s");
+}
+
+void PlannerOptions::validate() const {
+  require(positive(aux_line_mm), "planner.aux_line_mm", aux_line_mm, "must be > 0");
+  require(tangent_tolerance_rad >= 0.0 && tangent_tolerance_rad < 0.1, "planner.tangent_tolerance_rad",
+          tangent_tolerance_rad, "must lie in [0, 0.1)");
+  require(pivot_min_turn_rad >= 0.0 && pivot_min_turn_rad < 1.0, "planner.pivot_min_turn_rad",
+          pivot_min_turn_rad, "must lie in [0, 1)");
+  require(lead_in_mm >= 0.0 && std::isfinite(lead_in_mm), "planner.lead_in_mm", lead_in_mm, "must be >= 0");
+  require(fallback_theta1_fraction > 0.0 && fallback_theta1_fraction < 1.0,
+          "planner.fallback_theta1_fraction", fallback_theta1_fraction, "must lie in (0, 1)");
+}
+
+void PlanParams::validate() const {
+  wheel.validate();
+  process.validate();
+  machine.validate();
+  planner.validate();
+  if (process.depth_mm >= wheel.radius_mm)
+    throw Error(fmt::format("process.depth_mm = {} must be smaller than wheel.radius_mm = {}",
+                            process.depth_mm, wheel.radius_mm));
+}
+
+double PlanParams::path_accel_mm_per_s2() const {
+  const double ax = machine.accel_x_mm_per_s2, ay = machine.accel_y_mm_per_s2;
+  return planner.accel_model == AccelModel::paper ? std::hypot(ax, ay) : std::min(ax, ay);
+}
+
+}  // namespace glassgrind::planner
