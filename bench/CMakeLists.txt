@@ -1,8 +1,10 @@
+# bench/bench_<module>[_<topic>].cpp links glassgrind::<module>.
 find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^bench_([a-z]+).*$" "\\1" module ${name})
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE glassgrind::app benchmark::benchmark glassgrind::warnings)
+  target_link_libraries(${name} PRIVATE glassgrind::${module} benchmark::benchmark glassgrind::warnings)
   target_compile_definitions(${name} PRIVATE GLASSGRIND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

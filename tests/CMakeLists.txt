@@ -24,3 +24,13 @@ glassgrind_tests(sim)
 glassgrind_tests(removal)
 glassgrind_tests(render)
 glassgrind_tests(app)
+
+# Each scenario is its own CTest test (label "scenario"); scripts/test.sh
+# runs them all at once through `glassgrind check scenarios/` instead.
+file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*/scenario.toml")
+foreach(f ${scenario_files})
+  get_filename_component(dir ${f} DIRECTORY)
+  get_filename_component(name ${dir} NAME)
+  add_test(NAME scenario.${name} COMMAND glassgrind check ${f})
+  set_tests_properties(scenario.${name} PROPERTIES LABELS scenario)
+endforeach()

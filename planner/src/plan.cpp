@@ -143,6 +143,8 @@ struct Builder {
     c.kind = j.kind;
     c.strategy = strategy;
     c.q = j.q;
+    c.t_in = j.t_in;
+    c.t_out = j.t_out;
     c.turn_rad = j.turn_rad;
     c.phi_rad = j.phi_rad;
     const Vec2 bis = (Vec2(-j.t_in) + j.t_out);  // inward bisector direction (sum of edge rays)
@@ -351,6 +353,9 @@ ToolPath plan(const Contour& part_in, const PlanParams& params) {
 
   // 3. the closed loop: edge, joint, edge, joint, ...
   Builder b{params, work, {}, {}, {}, std::min(params.machine.accel_x_mm_per_s2, params.machine.accel_y_mm_per_s2)};
+  b.moves.reserve(5 * n);  // an edge and at most four transition arcs per joint
+  b.anchor.reserve(5 * n);
+  b.corners.reserve(n);
   const Strategy strategy = params.planner.strategy;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = (i + 1) % n;
@@ -409,6 +414,8 @@ ToolPath plan(const Contour& part_in, const PlanParams& params) {
   std::vector<Move> moves;
   std::vector<int> anchor;
   const double lead = params.planner.lead_in_mm;
+  moves.reserve(b.moves.size() + 3);
+  anchor.reserve(b.moves.size() + 3);
   {
     const Move& m = b.moves[best];
     const Vec2 mid = m.seg.point_at(0.5 * m.seg.length_mm());
@@ -431,7 +438,7 @@ ToolPath plan(const Contour& part_in, const PlanParams& params) {
     anchor.push_back(b.anchor[best]);
     for (std::size_t s = 1; s < b.moves.size(); ++s) {
       const std::size_t i = (best + s) % b.moves.size();
-      moves.push_back(b.moves[i]);
+      moves.push_back(std::move(b.moves[i]));
       anchor.push_back(b.anchor[i]);
     }
     moves.push_back(first);
@@ -479,6 +486,9 @@ ToolPath plan(const Contour& part_in, const PlanParams& params) {
       std::swap(c.length_ab_mm, c.length_de_mm);
       std::swap(c.length_bc_mm, c.length_cd_mm);
       c.kind = reversed_kind(c.kind);
+      const Vec2 t_in = -c.t_out;
+      c.t_out = -c.t_in;
+      c.t_in = t_in;
       c.turn_rad = -c.turn_rad;  // the path now turns clockwise
     }
   }
@@ -491,11 +501,12 @@ ToolPath plan(const Contour& part_in, const PlanParams& params) {
   path.part_ccw = ccw;
   path.params = params;
   std::vector<int> new_id(b.corners.size(), -1);
+  path.corners.reserve(b.corners.size());
   for (std::size_t i = 0; i < moves.size(); ++i) {
     const int old = moves[i].corner >= 0 ? moves[i].corner : anchor[i];
     if (old < 0 || new_id[static_cast<std::size_t>(old)] >= 0) continue;
     new_id[static_cast<std::size_t>(old)] = static_cast<int>(path.corners.size());
-    CornerRecord c = b.corners[static_cast<std::size_t>(old)];
+    CornerRecord c = std::move(b.corners[static_cast<std::size_t>(old)]);
     c.id = static_cast<int>(path.corners.size()) + 1;
     c.first_move = c.last_move = -1;
     c.joint_move = static_cast<int>(i);

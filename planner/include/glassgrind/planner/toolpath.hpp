@@ -83,6 +83,8 @@ struct CornerRecord {
   geometry::Vec2 q = geometry::Vec2::Zero();         ///< corner point Q
   geometry::Vec2 bisector = geometry::Vec2::Zero();  ///< outward unit bisector b
   geometry::Vec2 q2 = geometry::Vec2::Zero();        ///< aux tangent end (eqs 28-29), if any
+  geometry::Vec2 t_in = geometry::Vec2::Zero();   ///< unit tangent of the part arriving at Q (travel direction)
+  geometry::Vec2 t_out = geometry::Vec2::Zero();  ///< unit tangent of the part leaving Q
   double phi_rad = 0.0;     ///< half interior angle φ
   double turn_rad = 0.0;    ///< signed turn of the path direction at Q (π − 2φ for convex)
   double d_mm = 0.0;        ///< eq 2

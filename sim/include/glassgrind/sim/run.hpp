@@ -3,6 +3,7 @@
 #include <glassgrind/removal/removal.hpp>
 #include <glassgrind/sim/kinematics.hpp>
 
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct RunOptions {
   removal::EngineKind engine = removal::EngineKind::fast;
   std::optional<geometry::Contour> blank;  ///< raw glass; default: part dilated by d_c
   bool with_removal = true;
+  /// Called now and then with the fraction of samples done, in [0, 1].
+  std::function<void(double)> progress;
 };
 
 /// Everything a simulation produced: plan, samples, removal, summaries.

@@ -1,0 +1,288 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <glassgrind/app/check.hpp>
+#include <glassgrind/app/cli.hpp>
+#include <glassgrind/app/files.hpp>
+#include <glassgrind/app/runner.hpp>
+#include <glassgrind/planner/four_arc.hpp>
+#include <glassgrind/planner/gcode.hpp>
+#include <glassgrind/planner/plan.hpp>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace glassgrind::app {
+
+namespace fs = std::filesystem;
+using geometry::mm_per_min_to_mm_per_s;
+using geometry::mm_per_s_to_mm_per_min;
+using geometry::rad_to_deg;
+
+namespace {
+
+/// The process options shared by plan and corner, defaulting to section 4.
+struct ProcessOptions {
+  double wheel_radius_mm = 75.0;
+  double depth_mm = 0.13;
+  double v_max_mm_per_min = 3600.0;
+  double accel_x_mm_per_s2 = 50.0;
+  double accel_y_mm_per_s2 = 50.0;
+  std::string strategy = "four-arc";
+  std::string accel_model = "paper";
+  double aux_line_mm = 10.0;
+  std::vector<CLI::Option*> given;
+
+  void add_to(CLI::App& app) {
+    given = {
+        app.add_option("--wheel-radius-mm", wheel_radius_mm, "wheel radius R_T (mm)")->capture_default_str(),
+        app.add_option("--depth-mm", depth_mm, "scheduled grinding depth d_c (mm)")->capture_default_str(),
+        app.add_option("--v-max-mm-per-min", v_max_mm_per_min, "maximum feed v_max (mm/min)")->capture_default_str(),
+        app.add_option("--accel-x-mm-per-s2", accel_x_mm_per_s2, "X axis acceleration a_x (mm/s^2)")->capture_default_str(),
+        app.add_option("--accel-y-mm-per-s2", accel_y_mm_per_s2, "Y axis acceleration a_y (mm/s^2)")->capture_default_str(),
+        app.add_option("--strategy", strategy, "convex-corner transition: four-arc | pivot | extend")
+            ->capture_default_str()
+            ->check(CLI::IsMember({"four-arc", "pivot", "extend"})),
+        app.add_option("--accel-model", accel_model,
+                       "path acceleration: paper = sqrt(a_x^2 + a_y^2) (eq 19), axis = min(a_x, a_y)")
+            ->capture_default_str()
+            ->check(CLI::IsMember({"paper", "axis"})),
+        app.add_option("--aux-line-mm", aux_line_mm, "length L_e of the auxiliary tangent line (eq 28, mm)")
+            ->capture_default_str(),
+    };
+  }
+  /// Overrides p with the options given on the command line (all when `all`).
+  void apply(planner::PlanParams& p, bool all) const {
+    auto set = [&](std::size_t i) { return all || given[i]->count() > 0; };
+    if (set(0)) p.wheel.radius_mm = wheel_radius_mm;
+    if (set(1)) p.process.depth_mm = depth_mm;
+    if (set(2)) p.machine.v_max_mm_per_s = mm_per_min_to_mm_per_s(v_max_mm_per_min);
+    if (set(3)) p.machine.accel_x_mm_per_s2 = accel_x_mm_per_s2;
+    if (set(4)) p.machine.accel_y_mm_per_s2 = accel_y_mm_per_s2;
+    if (set(5)) p.planner.strategy = planner::parse_strategy(strategy);
+    if (set(6)) p.planner.accel_model = planner::parse_accel_model(accel_model);
+    if (set(7)) p.planner.aux_line_mm = aux_line_mm;
+  }
+};
+
+bool is_scenario(const fs::path& p) { return p.extension() == ".toml"; }
+
+void print_corner_table(const planner::ToolPath& path, std::ostream& out) {
+  out << fmt::format("{:>3} {:<8} {:<9} {:<8} {:>7} {:>8} {:>8} {:>8} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8}  {}\n", "#",
+                     "type", "kind", "strategy", "phi deg", "d mm", "th1 deg", "th2 deg", "R mm", "r mm",
+                     "v_c1", "v_c2", "v_trans", "v_A", "note");
+  out << fmt::format("{:>98}{:>36}\n", "", "(mm/min)");
+  for (const auto& c : path.corners) {
+    out << fmt::format("{:>3} {:<8} {:<9} {:<8} {:>7.3f} {:>8.5f} {:>8.3f} {:>8.3f} {:>9.4f} {:>9.4f} {:>8.1f} {:>8.1f} "
+                       "{:>8.1f} {:>8.1f}  {}\n",
+                       c.id, planner::to_string(c.convexity), planner::to_string(c.kind),
+                       planner::to_string(c.strategy), rad_to_deg(c.phi_rad), c.d_mm, rad_to_deg(c.theta1_rad),
+                       rad_to_deg(c.theta2_rad), c.big_r_mm, c.small_r_mm, mm_per_s_to_mm_per_min(c.v_c1_mm_per_s),
+                       mm_per_s_to_mm_per_min(c.v_c2_mm_per_s), mm_per_s_to_mm_per_min(c.v_trans_mm_per_s),
+                       mm_per_s_to_mm_per_min(c.v_approach_mm_per_s), c.fallback ? "FALLBACK: " + c.note : c.note);
+  }
+  out << fmt::format("path {:.3f} mm in {} moves, planned cycle time {:.3f} s\n", path.length_mm(),
+                     path.moves.size(), path.duration_s());
+}
+
+/// A progress bar on stderr, only when it is a terminal.
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : on_(enabled && ::isatty(STDERR_FILENO)) {}
+  ~ProgressBar() {
+    if (on_ && drawn_) std::cerr << "\r" << std::string(72, ' ') << "\r" << std::flush;
+  }
+  Progress callback() {
+    if (!on_) return {};
+    return [this](double f, const std::string& what) {
+      const int width = 40;
+      const int filled = static_cast<int>(std::round(f * width));
+      std::cerr << fmt::format("\r[{}{}] {:3.0f}% {:<20}", std::string(static_cast<std::size_t>(filled), '#'),
+                               std::string(static_cast<std::size_t>(width - filled), '.'), 100 * f, what)
+                << std::flush;
+      drawn_ = true;
+    };
+  }
+
+ private:
+  bool on_;
+  bool drawn_ = false;
+};
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  CLI::App app{"glassgrind: arc-spline corner planning and material-removal simulation for flat-glass edge "
+               "grinding (Ren et al. 2017). Lengths in mm, feeds in mm/min, accelerations in mm/s^2."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "glassgrind 0.1.0");
+
+  // plan
+  CLI::App* plan_cmd = app.add_subcommand("plan", "plan the wheel-centre path of a part and print the corner table");
+  std::string plan_input, plan_output;
+  int decimals = 4;
+  ProcessOptions plan_opts;
+  plan_cmd->add_option("input", plan_input, "scenario (.toml) or part program (.ngc, .dxf)")->required();
+  plan_cmd->add_option("-o,--output", plan_output, "write the wheel-centre program (.ngc) here");
+  plan_cmd->add_option("--decimals", decimals, "digits after the point in the written program (3..9)")
+      ->capture_default_str();
+  plan_opts.add_to(*plan_cmd);
+
+  // corner
+  CLI::App* corner_cmd = app.add_subcommand("corner", "one line-line corner's four-arc numbers (eqs 2-27)");
+  double phi_deg = 0.0;
+  ProcessOptions corner_opts;
+  corner_cmd->add_option("--phi", phi_deg, "half interior angle phi of the corner (degrees, 0 < phi < 90)")->required();
+  corner_opts.add_to(*corner_cmd);
+
+  // simulate
+  CLI::App* sim_cmd = app.add_subcommand("simulate", "plan, interpolate and grind a scenario; write its report folder");
+  std::string sim_input, sim_output, sim_engine;
+  bool quiet = false, no_pages = false;
+  sim_cmd->add_option("scenario", sim_input, "scenario file (.toml)")->required()->check(CLI::ExistingFile);
+  sim_cmd->add_option("-o,--output", sim_output, "report folder (replaced atomically)")->required();
+  sim_cmd->add_option("--engine", sim_engine, "removal engine: fast | reference (default: the scenario's)")
+      ->check(CLI::IsMember({"fast", "reference"}));
+  sim_cmd->add_flag("--no-pages", no_pages, "skip the PNG pages");
+  sim_cmd->add_flag("-q,--quiet", quiet, "no progress bar");
+
+  // render
+  CLI::App* render_cmd = app.add_subcommand("render", "render the PNG pages of a finished report folder again");
+  std::string render_input, render_output;
+  render_cmd->add_option("report_dir", render_input, "report folder written by simulate")->required()->check(CLI::ExistingDirectory);
+  render_cmd->add_option("-o,--output", render_output, "where to write the pages (default: the report folder)");
+
+  // check
+  CLI::App* check_cmd = app.add_subcommand("check", "run scenarios and compare them with their [expect] tables");
+  CheckOptions co;
+  std::vector<std::string> check_paths;
+  std::string shard = "1/1", junit, report_root;
+  check_cmd->add_option("paths", check_paths, "scenario files or folders holding */scenario.toml")->required();
+  check_cmd->add_flag("--update", co.update, "rewrite the expected values from the results (review the git diff)");
+  check_cmd->add_option("-j,--jobs", co.jobs, "scenarios run in parallel")->capture_default_str();
+  check_cmd->add_option("--shard", shard, "run part i of n of the suite, e.g. 2/4 (for batch jobs)")->capture_default_str();
+  check_cmd->add_option("--filter", co.filter, "only scenarios whose name matches this regular expression");
+  check_cmd->add_option("--junit", junit, "write a JUnit XML report to this file");
+  check_cmd->add_option("--reports", report_root, "write each scenario's report folder below this folder");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  if (*plan_cmd) {
+    const fs::path in(plan_input);
+    planner::PlanParams params;
+    Part part;
+    if (is_scenario(in)) {
+      const Scenario sc = load_scenario(in);
+      params = sc.params;
+      plan_opts.apply(params, false);
+      part = read_part(sc.part_program, sc.dxf_layer, sc.dxf_contour_index);
+    } else {
+      plan_opts.apply(params, true);
+      part = read_part(in);
+    }
+    for (const auto& n : part.notes) std::cerr << "note: " << n << "\n";
+    const planner::ToolPath path = planner::plan(part.contour, params);
+    print_corner_table(path, std::cout);
+    if (!plan_output.empty()) {
+      refuse_to_overwrite(plan_output, {in});
+      planner::WriteOptions wo;
+      wo.decimals = decimals;
+      wo.source = in.filename().string();
+      wo.validate();
+      write_file_atomic(plan_output, planner::write_gcode(path, wo));
+      std::cout << "wrote " << plan_output << "\n";
+    }
+    return 0;
+  }
+  if (*corner_cmd) {
+    planner::PlanParams p;
+    corner_opts.apply(p, true);
+    p.validate();
+    planner::FourArcInput in;
+    in.phi_rad = geometry::deg_to_rad(phi_deg);
+    in.wheel_radius_mm = p.wheel.radius_mm;
+    in.depth_mm = p.process.depth_mm;
+    in.v_max_mm_per_s = p.machine.v_max_mm_per_s;
+    in.accel_x_mm_per_s2 = p.machine.accel_x_mm_per_s2;
+    in.accel_y_mm_per_s2 = p.machine.accel_y_mm_per_s2;
+    in.path_accel_mm_per_s2 = p.path_accel_mm_per_s2();
+    in.fallback_theta1_fraction = p.planner.fallback_theta1_fraction;
+    const auto s = planner::solve_four_arc(in);
+    auto pt = [](const geometry::Vec2& v) { return fmt::format("({:10.5f}, {:10.5f})", v.x(), v.y()); };
+    std::cout << fmt::format(
+        "corner phi = {:.4f} deg (interior angle {:.4f} deg), R_T = {} mm, d_c = {} mm\n"
+        "  d        = {:.6f} mm      (eq 2)\n"
+        "  theta1   = {:.4f} deg     (eq 21, with R_T)\n"
+        "  theta2   = {:.4f} deg     (eq 4)\n"
+        "  R        = {:.5f} mm      (eq 13)\n"
+        "  r        = {:.5f} mm      (eq 14)\n"
+        "  v_c1     = {:.1f} mm/min  (eq 17)\n"
+        "  v_c2     = {:.1f} mm/min  (eq 20)\n"
+        "  v_trans  = {:.1f} mm/min  (eq 23)\n"
+        "  v at A   = {:.1f} mm/min\n"
+        "  arcs     AB = DE = {:.4f} mm, BC = CD = {:.4f} mm\n"
+        "  local frame (Q at the origin, incoming edge on the x axis, glass below):\n"
+        "  A {}  B {}  C {}\n  D {}  E {}\n",
+        phi_deg, 2 * phi_deg, p.wheel.radius_mm, p.process.depth_mm, s.d_mm, rad_to_deg(s.theta1_rad),
+        rad_to_deg(s.theta2_rad), s.big_r_mm, s.small_r_mm, mm_per_s_to_mm_per_min(s.v_c1_mm_per_s),
+        mm_per_s_to_mm_per_min(s.v_c2_mm_per_s), mm_per_s_to_mm_per_min(s.v_trans_mm_per_s),
+        mm_per_s_to_mm_per_min(s.v_approach_mm_per_s), s.length_ab_mm(), s.length_bc_mm(), pt(s.a), pt(s.b),
+        pt(s.c), pt(s.d), pt(s.e));
+    if (!s.note.empty()) std::cout << (s.fallback ? "  FALLBACK: " : "  note: ") << s.note << "\n";
+    return 0;
+  }
+  if (*sim_cmd) {
+    Scenario sc = load_scenario(sim_input);
+    if (sim_engine == "reference") sc.engine = removal::EngineKind::reference;
+    if (sim_engine == "fast") sc.engine = removal::EngineKind::fast;
+    ScenarioResult result;
+    {
+      ProgressBar bar(!quiet);
+      result = run_scenario(sc, bar.callback());
+    }
+    for (const auto& n : result.notes) std::cerr << "note: " << n << "\n";
+    const auto rows = evaluate_expectations(sc, result.report);
+    write_report(result, sim_output, !no_pages, rows);
+    const auto& primary = result.runs.front();
+    print_corner_table(primary.result.path, std::cout);
+    const auto& k = primary.result.kinematics;
+    std::cout << fmt::format("simulated {} samples ({:.3f} s of machining) in {:.2f} s", primary.result.samples.size(),
+                             k.cycle_time_s, result.wall_time_s);
+    if (primary.result.wall_time_removal_s > 0)
+      std::cout << fmt::format("; removal at {:.0f}x real time", k.cycle_time_s / primary.result.wall_time_removal_s);
+    std::cout << fmt::format("\n{} limit excursions reported; report written to {}\n", k.violations.size(), sim_output);
+    int missed = 0;
+    for (const auto& r : rows) missed += r.pass ? 0 : 1;
+    if (!rows.empty()) std::cout << fmt::format("expectations: {} of {} met\n", rows.size() - missed, rows.size());
+    return 0;
+  }
+  if (*render_cmd) {
+    const fs::path out = render_output.empty() ? fs::path(render_input) : fs::path(render_output);
+    render_report_dir(render_input, out);
+    std::cout << "pages written to " << out.string() << "\n";
+    return 0;
+  }
+  if (*check_cmd) {
+    for (const auto& p : check_paths) co.paths.emplace_back(p);
+    const auto slash = shard.find('/');
+    try {
+      if (slash == std::string::npos) throw std::invalid_argument(shard);
+      co.shard_index = std::stoi(shard.substr(0, slash));
+      co.shard_count = std::stoi(shard.substr(slash + 1));
+    } catch (const std::exception&) {
+      throw Error(fmt::format("--shard must look like i/n (e.g. 2/4), got '{}'", shard));
+    }
+    if (!junit.empty()) co.junit = junit;
+    if (!report_root.empty()) co.report_root = report_root;
+    return run_check(co, std::cout) == 0 ? 0 : 1;
+  }
+  return 0;
+}
+
+}  // namespace glassgrind::app

@@ -1,0 +1,337 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <glassgrind/app/scenario.hpp>
+#include <glassgrind/geometry/vec.hpp>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace glassgrind::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+SourceLocation loc(const fs::path& file, const toml::source_region& r) {
+  return {file.string(), static_cast<int>(r.begin.line), static_cast<int>(r.begin.column)};
+}
+
+/// Reads one table, refusing keys it does not know.
+class Table {
+ public:
+  Table(const toml::table& t, std::string prefix, const fs::path& file)
+      : t_(t), prefix_(std::move(prefix)), file_(file) {}
+
+  void allow(std::initializer_list<const char*> keys) {
+    for (const char* k : keys) allowed_.insert(k);
+  }
+
+  void check_keys() const {
+    for (const auto& [key, node] : t_) {
+      if (allowed_.count(std::string(key.str()))) continue;
+      std::string list;
+      for (const auto& a : allowed_) list += (list.empty() ? "" : ", ") + a;
+      throw Error(fmt::format("unknown key '{}{}' (expected one of: {})", prefix_, key.str(), list),
+                  loc(file_, key.source()));
+    }
+  }
+
+  SourceLocation where(std::string_view key) const {
+    if (const toml::node* n = t_.get(key)) return loc(file_, n->source());
+    return loc(file_, t_.source());
+  }
+  std::string name(std::string_view key) const { return prefix_ + std::string(key); }
+
+  std::optional<double> number(std::string_view key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) return std::nullopt;
+    if (auto v = n->value<double>()) {
+      if (!std::isfinite(*v)) throw Error(fmt::format("{} must be a finite number", name(key)), where(key));
+      return *v;
+    }
+    throw Error(fmt::format("{} must be a number, got {}", name(key), type_name(*n)), where(key));
+  }
+
+  /// A number that must satisfy ok(v); `what` says the range.
+  template <class Pred>
+  void read(std::string_view key, double& out, Pred ok, std::string_view what) const {
+    if (auto v = number(key)) {
+      if (!ok(*v)) throw Error(fmt::format("{} = {} is out of range: {}", name(key), *v, what), where(key));
+      out = *v;
+    }
+  }
+  void positive(std::string_view key, double& out) const {
+    read(key, out, [](double v) { return v > 0.0; }, "must be > 0");
+  }
+
+  std::optional<std::string> string(std::string_view key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) return std::nullopt;
+    if (auto v = n->value<std::string>()) return *v;
+    throw Error(fmt::format("{} must be a string, got {}", name(key), type_name(*n)), where(key));
+  }
+
+  std::optional<bool> boolean(std::string_view key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) return std::nullopt;
+    if (auto v = n->value<bool>()) return *v;
+    throw Error(fmt::format("{} must be true or false, got {}", name(key), type_name(*n)), where(key));
+  }
+
+  const toml::table* table(std::string_view key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) return nullptr;
+    if (const toml::table* t = n->as_table()) return t;
+    throw Error(fmt::format("{} must be a table, got {}", name(key), type_name(*n)), where(key));
+  }
+
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer:
+      case toml::node_type::floating_point: return "a number";
+      case toml::node_type::boolean: return "a boolean";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::table: return "a table";
+      default: return "a date or time";
+    }
+  }
+
+  const toml::table& raw() const { return t_; }
+
+ private:
+  const toml::table& t_;
+  std::string prefix_;
+  const fs::path& file_;
+  std::set<std::string> allowed_;
+};
+
+const toml::table& require_section(const toml::table& root, std::string_view key, const fs::path& file) {
+  const toml::node* n = root.get(key);
+  if (!n)
+    throw Error(fmt::format("missing section [{}]", key), {file.string(), 1, 1});
+  if (const toml::table* t = n->as_table()) return *t;
+  throw Error(fmt::format("{} must be a table", key), loc(file, n->source()));
+}
+
+Expectation parse_expectation(const std::string& metric, const toml::node& node, const fs::path& file) {
+  Expectation e;
+  e.metric = metric;
+  e.where = loc(file, node.source());
+  if (auto v = node.value<double>()) {  // a bare number: exact to 1e-9 relative
+    e.value = *v;
+    e.rel_tolerance = 1e-9;
+    return e;
+  }
+  const toml::table* t = node.as_table();
+  if (!t) throw Error(fmt::format("expectation '{}' must be a number or a table such as "
+                                  "{{ value = 1.0, abs = 0.01 }}", metric), e.where);
+  Table tab(*t, "expect." + metric + ".", file);
+  tab.allow({"value", "abs", "rel", "max", "min"});
+  tab.check_keys();
+  const auto value = tab.number("value"), mx = tab.number("max"), mn = tab.number("min");
+  const int kinds = int(value.has_value()) + int(mx.has_value()) + int(mn.has_value());
+  if (kinds != 1)
+    throw Error(fmt::format("expectation '{}' needs exactly one of value, max or min", metric), e.where);
+  if (value) {
+    e.kind = Expectation::Kind::value;
+    e.value = *value;
+    if (auto a = tab.number("abs")) e.abs_tolerance = *a;
+    if (auto r = tab.number("rel")) e.rel_tolerance = *r;
+    if (e.abs_tolerance < 0 || e.rel_tolerance < 0)
+      throw Error(fmt::format("expectation '{}': tolerances must be >= 0", metric), e.where);
+    if (e.abs_tolerance == 0 && e.rel_tolerance == 0)
+      throw Error(fmt::format("expectation '{}' with a value needs a tolerance: abs or rel", metric), e.where);
+  } else {
+    if (tab.number("abs") || tab.number("rel"))
+      throw Error(fmt::format("expectation '{}': a bound takes no tolerance", metric), e.where);
+    e.kind = mx ? Expectation::Kind::max : Expectation::Kind::min;
+    e.value = mx ? *mx : *mn;
+  }
+  return e;
+}
+
+}  // namespace
+
+Scenario load_scenario(const fs::path& file) {
+  toml::table root;
+  try {
+    root = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw Error(std::string(e.description()), loc(file, e.source()));
+  }
+  Scenario s;
+  s.file = file;
+  const fs::path dir = file.parent_path();
+  Table top(root, "", file);
+  top.allow({"name", "description", "part", "wheel", "process", "machine", "planner", "simulation",
+             "expect", "order"});
+  top.check_keys();
+  s.name = top.string("name").value_or(dir.filename().string());
+  s.description = top.string("description").value_or("");
+
+  // [part]
+  {
+    Table t(require_section(root, "part", file), "part.", file);
+    t.allow({"program", "blank", "dxf_layer", "dxf_contour"});
+    t.check_keys();
+    const auto program = t.string("program");
+    if (!program) throw Error("part.program is missing: name the part's .ngc or .dxf file", t.where("program"));
+    s.part_program = dir / *program;
+    if (auto b = t.string("blank")) s.blank_program = dir / *b;
+    s.dxf_layer = t.string("dxf_layer").value_or("");
+    double idx = -1;
+    t.read("dxf_contour", idx, [](double v) { return v >= -1 && v == std::floor(v); },
+           "must be a whole number >= 0 (or -1 for the outer contour)");
+    s.dxf_contour_index = static_cast<int>(idx);
+  }
+  planner::PlanParams& p = s.params;
+  {
+    Table t(require_section(root, "wheel", file), "wheel.", file);
+    t.allow({"radius_mm"});
+    t.check_keys();
+    t.positive("radius_mm", p.wheel.radius_mm);
+  }
+  {
+    Table t(require_section(root, "process", file), "process.", file);
+    t.allow({"depth_mm", "glass_thickness_mm"});
+    t.check_keys();
+    t.positive("depth_mm", p.process.depth_mm);
+    t.positive("glass_thickness_mm", p.process.glass_thickness_mm);
+    if (p.process.depth_mm >= p.wheel.radius_mm)
+      throw Error(fmt::format("process.depth_mm = {} must be smaller than wheel.radius_mm = {}",
+                              p.process.depth_mm, p.wheel.radius_mm),
+                  t.where("depth_mm"));
+  }
+  {
+    Table t(require_section(root, "machine", file), "machine.", file);
+    t.allow({"v_max_mm_per_min", "accel_x_mm_per_s2", "accel_y_mm_per_s2", "jerk_limit_mm_per_s3", "period_s"});
+    t.check_keys();
+    double vmax = geometry::mm_per_s_to_mm_per_min(p.machine.v_max_mm_per_s);
+    t.positive("v_max_mm_per_min", vmax);
+    p.machine.v_max_mm_per_s = geometry::mm_per_min_to_mm_per_s(vmax);
+    t.positive("accel_x_mm_per_s2", p.machine.accel_x_mm_per_s2);
+    t.positive("accel_y_mm_per_s2", p.machine.accel_y_mm_per_s2);
+    t.read("jerk_limit_mm_per_s3", p.machine.jerk_limit_mm_per_s3, [](double v) { return v >= 0; },
+           "must be >= 0 (0 = no limit)");
+    t.read("period_s", p.machine.period_s, [](double v) { return v > 0 && v <= 0.1; },
+           "must be > 0 and at most 0.1 s");
+  }
+  {
+    s.strategies = {p.planner.strategy};
+    if (const toml::node* n = root.get("planner")) {
+      const toml::table* tt = n->as_table();
+      if (!tt) throw Error("planner must be a table", loc(file, n->source()));
+      Table t(*tt, "planner.", file);
+      t.allow({"strategy", "strategies", "accel_model", "aux_line_mm", "lead_in_mm",
+               "tangent_tolerance_deg", "fallback_theta1_fraction"});
+      t.check_keys();
+      if (t.raw().get("strategy") && t.raw().get("strategies"))
+        throw Error("give planner.strategy or planner.strategies, not both", t.where("strategies"));
+      if (auto st = t.string("strategy")) s.strategies = {planner::parse_strategy(*st, t.where("strategy"))};
+      if (const toml::node* arr = t.raw().get("strategies")) {
+        const toml::array* a = arr->as_array();
+        if (!a || a->empty())
+          throw Error("planner.strategies must be a non-empty array of strategy names", t.where("strategies"));
+        s.strategies.clear();
+        for (const auto& el : *a) {
+          const auto name = el.value<std::string>();
+          if (!name) throw Error("planner.strategies must hold strings", loc(file, el.source()));
+          const auto st = planner::parse_strategy(*name, loc(file, el.source()));
+          if (std::find(s.strategies.begin(), s.strategies.end(), st) != s.strategies.end())
+            throw Error(fmt::format("strategy '{}' is listed twice", *name), loc(file, el.source()));
+          s.strategies.push_back(st);
+        }
+      }
+      if (auto m = t.string("accel_model")) p.planner.accel_model = planner::parse_accel_model(*m, t.where("accel_model"));
+      t.positive("aux_line_mm", p.planner.aux_line_mm);
+      t.read("lead_in_mm", p.planner.lead_in_mm, [](double v) { return v >= 0; }, "must be >= 0");
+      double tangent_deg = geometry::rad_to_deg(p.planner.tangent_tolerance_rad);
+      t.read("tangent_tolerance_deg", tangent_deg, [](double v) { return v >= 0 && v < 5; },
+             "must lie in [0, 5) degrees");
+      p.planner.tangent_tolerance_rad = geometry::deg_to_rad(tangent_deg);
+      t.read("fallback_theta1_fraction", p.planner.fallback_theta1_fraction,
+             [](double v) { return v > 0 && v < 1; }, "must lie in (0, 1)");
+    }
+    p.planner.strategy = s.strategies.front();
+  }
+  if (const toml::node* n = root.get("simulation")) {
+    const toml::table* tt = n->as_table();
+    if (!tt) throw Error("simulation must be a table", loc(file, n->source()));
+    Table t(*tt, "simulation.", file);
+    t.allow({"engine", "removal"});
+    t.check_keys();
+    if (auto e = t.string("engine")) {
+      if (*e == "fast") s.engine = removal::EngineKind::fast;
+      else if (*e == "reference") s.engine = removal::EngineKind::reference;
+      else throw Error(fmt::format("simulation.engine = '{}': expected fast or reference", *e), t.where("engine"));
+    }
+    s.with_removal = t.boolean("removal").value_or(true);
+  }
+  if (const toml::node* n = root.get("expect")) {
+    const toml::table* t = n->as_table();
+    if (!t) throw Error("expect must be a table", loc(file, n->source()));
+    for (const auto& [key, node] : *t) {
+      if (key.str() == "error") {
+        const auto text = node.value<std::string>();
+        if (!text) throw Error("expect.error must be a string: the error text expected", loc(file, node.source()));
+        s.expect_error = *text;
+        continue;
+      }
+      s.expect.push_back(parse_expectation(std::string(key.str()), node, file));
+    }
+  }
+  if (const toml::node* n = root.get("order")) {
+    const toml::array* a = n->as_array();
+    if (!a) throw Error("order must be an array of tables: [[order]]", loc(file, n->source()));
+    for (const auto& el : *a) {
+      const toml::table* tt = el.as_table();
+      if (!tt) throw Error("each [[order]] entry must be a table", loc(file, el.source()));
+      Table t(*tt, "order.", file);
+      t.allow({"metric", "increasing"});
+      t.check_keys();
+      Ordering o;
+      o.where = loc(file, el.source());
+      o.metric = t.string("metric").value_or("");
+      if (o.metric.empty()) throw Error("[[order]] needs a metric", o.where);
+      const toml::node* inc = tt->get("increasing");
+      const toml::array* list = inc ? inc->as_array() : nullptr;
+      if (!list || list->size() < 2)
+        throw Error("[[order]] needs increasing = [at least two strategy names]", o.where);
+      for (const auto& name : *list) {
+        const auto v = name.value<std::string>();
+        if (!v) throw Error("order.increasing must hold strategy names", loc(file, name.source()));
+        const auto st = planner::parse_strategy(*v, loc(file, name.source()));
+        if (std::find(s.strategies.begin(), s.strategies.end(), st) == s.strategies.end())
+          throw Error(fmt::format("order names strategy '{}', which planner.strategies does not list", *v),
+                      loc(file, name.source()));
+        o.increasing.push_back(*v);
+      }
+      s.order.push_back(std::move(o));
+    }
+  }
+  s.params.validate();
+  return s;
+}
+
+std::vector<fs::path> find_scenarios(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec)) return {path};
+  if (!fs::is_directory(path, ec))
+    throw Error(fmt::format("no such scenario file or folder: {}", path.string()));
+  std::vector<fs::path> out;
+  if (fs::exists(path / "scenario.toml")) out.push_back(path / "scenario.toml");
+  for (const auto& entry : fs::directory_iterator(path)) {
+    if (!entry.is_directory()) continue;
+    const fs::path f = entry.path() / "scenario.toml";
+    if (fs::exists(f)) out.push_back(f);
+  }
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw Error(fmt::format("no scenario.toml found in {}", path.string()));
+  return out;
+}
+
+}  // namespace glassgrind::app

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages glassgrind builds with (only those missing).
+# SPDX-License-Identifier: GPL-3.0-or-later
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config ccache
+  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  libdxflib-dev libbenchmark-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages present"
+  exit 0
+fi
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+echo "setup: installing ${missing[*]}"
+$sudo apt-get update -q
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
