@@ -22,7 +22,12 @@ struct Samples {
   std::vector<std::int32_t> move, corner;  ///< move index; corner index or -1
   std::vector<planner::Phase> phase;
   std::size_t size() const { return t_s.size(); }
+  /// Reserves room for n samples in every array.
   void reserve(std::size_t n);
+  /// Resizes every array to n samples (new entries are zero / Phase::lead_in).
+  void resize(std::size_t n);
+  /// True when every array has size() entries.
+  bool consistent() const;
 };
 
 }  // namespace glassgrind::sim
