@@ -44,9 +44,12 @@ Box box_of(const Segment& s) {
 double Contour::signed_area_mm2() const {
   // Green's theorem: lines contribute the shoelace term, arcs their exact
   // circular-segment term.
+  // Summed about the first point so that parts far from the origin keep
+  // their precision.
   double a2 = 0.0;
+  const Vec2 o = segments.empty() ? Vec2::Zero() : segments.front().start;
   for (const auto& s : segments) {
-    a2 += cross(s.start, s.end);
+    a2 += cross(s.start - o, s.end - o);
     if (s.is_arc()) {
       const double r = s.radius_mm, t = s.sweep_rad;
       a2 += r * r * (t - std::sin(t));  // signed segment area × 2

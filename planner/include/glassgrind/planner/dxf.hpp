@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// ASCII DXF in: the contour of the final glass shape from a drawing.
+//
+// The file is first checked as a whole (group code / value pairs, numbers,
+// sections, the EOF marker, declared vertex/knot counts) so that a truncated
+// or damaged file is an Error with file:line, never a silently short drawing;
+// the supported entities of the ENTITIES section are then decoded by dxflib:
+// LINE, ARC, CIRCLE, ELLIPSE, LWPOLYLINE and POLYLINE (with bulges), SPLINE
+// (B-spline or NURBS from control points and knots, fitted with biarcs).
+// Everything else (TEXT, HATCH, INSERT, DIMENSION, ...) is ignored with a note.
+// The entities are chained end to end into closed loops (reversed where
+// needed); the loop with the largest area is the part, unless options say.
+#include <glassgrind/geometry/biarc.hpp>
+#include <glassgrind/geometry/contour.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace glassgrind::planner {
+
+/// Default distance (mm) within which entity end points are taken to meet.
+inline constexpr double dxf_chain_tolerance_mm = 1e-3;
+/// Smallest and largest accepted chain tolerance (mm): below the smallest the
+/// end-point grid would not be representable, beyond the largest chaining
+/// would guess.
+inline constexpr double min_dxf_chain_tolerance_mm = 1e-9;
+inline constexpr double max_dxf_chain_tolerance_mm = 1.0;
+/// Largest file read_dxf_file accepts (bytes).
+inline constexpr std::uintmax_t max_dxf_file_bytes = 256u * 1024u * 1024u;
+/// Largest vertex, knot or control-point count of one entity.
+inline constexpr long max_dxf_entity_points = 10'000'000;
+/// Largest magnitude of a coordinate after conversion to mm.
+inline constexpr double max_dxf_coordinate_mm = 1e9;
+
+/// DXF reader options.
+struct DxfOptions {
+  std::string layer;  ///< only entities on this layer (case-insensitive); empty: all layers
+  double chain_tolerance_mm = dxf_chain_tolerance_mm;  ///< end points this close meet
+  /// Which closed loop is the part: -1 = the one with the largest area (the
+  /// outer contour); otherwise an index into the loops sorted by decreasing area.
+  int contour_index = -1;
+  /// Largest distance between a SPLINE or ELLIPSE and its fitted arcs (mm).
+  double curve_tolerance_mm = geometry::biarc_tolerance_mm;
+  /// Throws Error naming the option if a tolerance is out of range (chain
+  /// tolerance in [min_dxf_chain_tolerance_mm, max_dxf_chain_tolerance_mm], curve
+  /// tolerance at least geometry::min_biarc_tolerance_mm), or contour_index < -1.
+  void validate() const;
+};
+
+/// The part contour read from a drawing.
+struct DxfDrawing {
+  /// Closed, validated loop (geometry::validate_closed) in mm, in the
+  /// direction the chaining found (see contour.is_ccw()); origins hold the
+  /// line of each element's entity (column 0), source the file name.
+  geometry::Contour contour;
+  /// The contour segments fitted to each SPLINE or ELLIPSE, in order.
+  std::vector<geometry::CurveSpan> curves;
+  /// Units, ignored entities, how many loops were found and which was used.
+  std::vector<std::string> notes;
+  std::size_t loop_count = 0;  ///< closed loops found in the drawing
+  double mm_per_unit = 1.0;    ///< drawing unit ($INSUNITS) in mm
+};
+
+/// Reads the part contour from the text of an ASCII DXF file; filename is
+/// used in messages. Throws Error ("file:line: ...", with the entity handle
+/// and coordinates where they help) for: an empty, binary, truncated (no EOF)
+/// or damaged file (bad group codes or numbers, counts that do not match);
+/// an unsupported $INSUNITS; no usable entities (on the layer); an entity out
+/// of the XY plane or degenerate (zero radius, bad spline); an open chain
+/// (naming the gap and where it is); branching chains; contour_index out of
+/// range; and a loop that fails geometry::validate_closed.
+DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOptions& options = {});
+
+/// read_dxf on a file's contents. Throws Error also if the file cannot be
+/// opened or read, is empty (0 bytes) or larger than max_dxf_file_bytes.
+DxfDrawing read_dxf_file(const std::filesystem::path& path, const DxfOptions& options = {});
+
+}  // namespace glassgrind::planner

@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// RS274/NGC (LinuxCNC dialect) in and out.
+//
+// Reading: the part program describes the contour of the final glass shape,
+// not a compensated tool path. Accepted: G0 G1 G2 G3 (I/J or R), G5 cubic and
+// G5.1 quadratic splines (fitted with biarcs), G17, G20/G21, G90/G91,
+// G90.1/G91.1, G40, and the ignorable G4 G49 G54 G61 G61.1 G64 G80 G93 G94
+// G95; F N S T M words are accepted and ignored (each kind noted once); M2 and
+// M30 end the program. Comments in parentheses and after ';', '%' lines, any
+// letter case, spaces anywhere, CRLF and a missing final newline. Everything
+// else is an Error at its file:line:column, never a guess.
+//
+// Rapid moves: a G0 before the first feed move positions the wheel. Once feed
+// moves have started, a G0 is accepted only after the contour has closed (the
+// final retract); later G0s are ignored and any later feed move is an error
+// (a second contour). A G0 that interrupts the contour is an error.
+#include <glassgrind/geometry/biarc.hpp>
+#include <glassgrind/geometry/contour.hpp>
+#include <glassgrind/planner/toolpath.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace glassgrind::planner {
+
+/// Arc radius consistency (I/J arcs): the radii of the start and end points
+/// about the centre may differ by at most the larger of these two.
+inline constexpr double arc_radius_tolerance_mm = 0.002;
+inline constexpr double arc_radius_tolerance_fraction = 0.001;  ///< of the start radius
+/// Feed moves shorter than this are zero-length: dropped with a note (mm).
+inline constexpr double zero_move_tolerance_mm = 1e-6;
+/// Largest magnitude of any number in a program (in its own units).
+inline constexpr double max_gcode_number = 1e9;
+/// Longest number text accepted (characters, sign and point included).
+inline constexpr std::size_t max_gcode_number_chars = 40;
+/// Largest file read_gcode_file accepts (bytes).
+inline constexpr std::uintmax_t max_gcode_file_bytes = 256u * 1024u * 1024u;
+/// Millimetres per inch (G20).
+inline constexpr double mm_per_inch = 25.4;
+
+/// Reader options.
+struct GcodeReadOptions {
+  /// Largest distance between a G5/G5.1 spline and the arcs fitted to it (mm).
+  double curve_tolerance_mm = geometry::biarc_tolerance_mm;
+  /// Throws Error naming the option if the tolerance is not finite or below
+  /// geometry::min_biarc_tolerance_mm.
+  void validate() const;
+};
+
+/// The part contour read from a program.
+struct GcodeProgram {
+  /// Closed, validated loop (geometry::validate_closed), in the program's own
+  /// direction (see contour.is_ccw()); origins hold each element's line and
+  /// column, source the file name. Splines appear as their fitted arcs.
+  geometry::Contour contour;
+  /// The contour segments that came from each G5/G5.1 block, in order.
+  std::vector<geometry::CurveSpan> curves;
+  /// What the reader decided silently: ignored words, dropped zero-length
+  /// moves, unit conversion, spline fits, the final retract, orientation.
+  std::vector<std::string> notes;
+  bool inch = false;  ///< the program used G20 (coordinates converted to mm)
+};
+
+/// The raw feed moves of a program, not required to close: what a wheel-centre
+/// program (with its lead-in and lead-out) describes. Rapid moves are skipped;
+/// a feed move after a rapid starts where the rapid ended.
+struct GcodePath {
+  std::vector<geometry::Segment> segments;
+  std::vector<geometry::SegmentOrigin> origins;  ///< same size as segments
+  std::vector<geometry::CurveSpan> curves;
+  std::string source;
+  std::vector<std::string> notes;
+  bool inch = false;
+};
+
+/// Reads the contour of the final glass shape from program text; filename is
+/// used in messages. Throws Error("file:line:column: ...") for any syntax
+/// error, unsupported code, inconsistent arc, G41/G42, a rapid move inside
+/// the contour, an empty program, and for a contour that does not close within
+/// geometry::closure_tolerance_mm or intersects itself.
+GcodeProgram read_gcode(std::string_view text, std::string filename,
+                        const GcodeReadOptions& options = {});
+
+/// read_gcode on a file's contents. Throws Error if the file cannot be opened
+/// or read, is empty (0 bytes), larger than max_gcode_file_bytes, or not text.
+GcodeProgram read_gcode_file(const std::filesystem::path& path,
+                             const GcodeReadOptions& options = {});
+
+/// Reads the feed moves of a program without requiring one closed contour
+/// (G0 allowed anywhere). Same syntax and arc checks as read_gcode; throws
+/// Error the same way, and if there are no feed moves.
+GcodePath read_gcode_path(std::string_view text, std::string filename,
+                          const GcodeReadOptions& options = {});
+
+/// Writer options.
+struct WriteOptions {
+  int decimals = 4;             ///< digits after the point for X Y I J, 3..9
+  std::string source;           ///< named in the header (the part program)
+  std::string header_comment;   ///< extra header lines ('\n' separated)
+  /// Throws Error if decimals is outside [3, 9].
+  void validate() const;
+};
+
+/// Smallest and largest number of decimals the writer accepts.
+inline constexpr int min_write_decimals = 3;
+inline constexpr int max_write_decimals = 9;
+
+/// The wheel-centre program for a planned path: a header comment block
+/// (source, wheel, process, machine and planner parameters, the feed rule; no
+/// date, so the output is deterministic), G21 G90 G17 G40, a G0 to the first
+/// move's start, then G1 for lines and G2/G3 with I J (incremental centre) for
+/// arcs. F (mm/min) is each move's planned peak speed × 60 (its speed limit
+/// where no profile was planned), written when it changes. Each transition
+/// is bracketed by "(corner N: ...)" and "(end corner N)" comments; an exact
+/// stop is a "G4 P0". Ends with M2. Reading it back with read_gcode_path gives
+/// the same path within 1e-4 mm for decimals ≥ 4.
+/// Throws Error if the options are invalid, the path is empty, a move has no
+/// positive speed, or consecutive moves do not join within
+/// geometry::closure_tolerance_mm.
+std::string write_gcode(const ToolPath& path, const WriteOptions& options = {});
+
+}  // namespace glassgrind::planner

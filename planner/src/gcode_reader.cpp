@@ -1,0 +1,821 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// RS274/NGC reader (LinuxCNC dialect) for the contour of the final glass shape.
+// One pass, linear in the size of the text; every error is one Error with
+// file:line:column.
+#include <glassgrind/planner/gcode.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <system_error>
+
+namespace glassgrind::planner {
+
+using geometry::Segment;
+using geometry::Vec2;
+
+namespace {
+
+/// A centre may be moved onto the perpendicular bisector of the arc's chord
+/// (making both radii equal) if that moves it by at most this fraction of the
+/// radius; otherwise the programmed centre is kept.
+constexpr double centre_shift_fraction = 1e-3;
+/// At most this many M words on one line (RS274/NGC: four modal groups).
+constexpr int max_m_words_per_line = 4;
+/// At most this many G words on one line (one per modal group).
+constexpr int max_g_words_per_line = 12;
+/// Raw text quoted in a bad-number message (characters).
+constexpr std::size_t max_quoted_chars = 16;
+/// Lines listed in the note on dropped zero-length moves.
+constexpr std::size_t max_listed_lines = 10;
+/// A G code's number times ten must be this close to an integer (G5.1 → 51).
+constexpr double gcode_number_tolerance = 1e-6;
+
+enum class ReadMode { contour, path };
+
+enum class Motion { none, rapid, line, arc_cw, arc_ccw, cubic, quadratic };
+
+enum class GroupKind { motion, plane, units, distance, arc_distance, compensation, dwell, feed_mode,
+                       path_control, coordinate_system, tool_length };
+
+struct Word {
+  char letter = 0;
+  double value = 0.0;
+  int column = 0;
+};
+
+std::string fmt_point(const Vec2& p) { return fmt::format("({:.4f}, {:.4f})", p.x(), p.y()); }
+
+bool is_letter(char c) { return c >= 'A' && c <= 'Z'; }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+char upper(char c) { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c; }
+
+/// Hands out the significant characters of one line: upper-cased, with spaces
+/// and comments skipped, each with its 1-based column.
+class LineLexer {
+ public:
+  LineLexer(std::string_view line, int line_no, const std::string& file)
+      : line_(line), line_no_(line_no), file_(file) {}
+
+  /// The next significant character, or '\0' at the end of the line.
+  char peek(int* column = nullptr) {
+    skip();
+    if (column) *column = static_cast<int>(i_) + 1;
+    return i_ < line_.size() ? upper(line_[i_]) : '\0';
+  }
+  char get(int* column = nullptr) {
+    const char c = peek(column);
+    if (c != '\0') ++i_;
+    return c;
+  }
+  /// Column just past the last character taken.
+  int column_after() const { return static_cast<int>(i_) + 1; }
+  /// Up to max_quoted_chars of raw text from column, cut at a space or comment.
+  std::string quote(int column) const {
+    std::string out;
+    for (std::size_t k = static_cast<std::size_t>(column - 1);
+         k < line_.size() && out.size() < max_quoted_chars; ++k) {
+      const char c = line_[k];
+      if (c == ' ' || c == '\t' || c == '(' || c == ';') break;
+      const auto u = static_cast<unsigned char>(c);
+      out += (u < 0x20 || u >= 0x7f) ? '?' : c;
+    }
+    return out;
+  }
+  [[noreturn]] void fail(const std::string& message, int column) const {
+    throw Error(message, {file_, line_no_, column});
+  }
+
+ private:
+  void skip() {
+    while (i_ < line_.size()) {
+      const auto c = static_cast<unsigned char>(line_[i_]);
+      if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+        ++i_;
+      } else if (c == '(') {
+        const std::size_t open = i_;
+        ++i_;
+        while (i_ < line_.size() && line_[i_] != ')') {
+          if (line_[i_] == '(')
+            fail("nested comment: '(' inside a comment (comments cannot be nested)",
+                 static_cast<int>(i_) + 1);
+          if (line_[i_] == '\0') binary(i_);
+          ++i_;
+        }
+        if (i_ >= line_.size())
+          fail("comment not closed: '(' without ')' on this line", static_cast<int>(open) + 1);
+        ++i_;
+      } else if (c == ';') {
+        for (std::size_t k = i_; k < line_.size(); ++k)
+          if (line_[k] == '\0') binary(k);
+        i_ = line_.size();
+      } else if (c == 0) {
+        binary(i_);
+      } else if (c < 0x20 || c == 0x7f) {
+        fail(fmt::format("unexpected control character 0x{:02x}", c), static_cast<int>(i_) + 1);
+      } else if (c >= 0x80) {
+        fail(fmt::format("unexpected byte 0x{:02x} outside a comment: G-code is ASCII text (is "
+                         "this a text file?)",
+                         c),
+             static_cast<int>(i_) + 1);
+      } else {
+        return;
+      }
+    }
+  }
+  [[noreturn]] void binary(std::size_t k) const {
+    fail("binary data (a NUL byte): this is not a G-code text file", static_cast<int>(k) + 1);
+  }
+
+  std::string_view line_;
+  std::size_t i_ = 0;
+  int line_no_;
+  const std::string& file_;
+};
+
+/// Splits one line into words. Throws Error at the offending column.
+std::vector<Word> parse_words(LineLexer& lex) {
+  std::vector<Word> words;
+  int m_words = 0, g_words = 0;
+  std::array<int, 26> seen_column{};  // letters other than G and M may appear once
+  for (;;) {
+    int col = 0;
+    const char c = lex.get(&col);
+    if (c == '\0') break;
+    if (!is_letter(c)) {
+      switch (c) {
+        case '#': lex.fail("parameters (#) are not supported", col);
+        case '[': lex.fail("expressions ([...]) are not supported", col);
+        case '/': lex.fail("block delete ('/') is not supported: the contour must not depend on "
+                           "the operator's switch", col);
+        case '%': lex.fail("'%' is only allowed alone at the start of a line", col);
+        default:
+          if (is_digit(c) || c == '.' || c == '+' || c == '-')
+            lex.fail(fmt::format("number without a word letter: '{}'", lex.quote(col)), col);
+          lex.fail(fmt::format("unexpected character '{}'", c), col);
+      }
+    }
+    // the number: [+-] digits [. digits], at least one digit
+    std::string text;
+    int digits = 0, points = 0, last_col = col;
+    int ncol = 0;
+    char n = lex.peek(&ncol);
+    if (n == '+' || n == '-') {
+      if (n == '-') text += '-';
+      lex.get(&last_col);
+      n = lex.peek(&ncol);
+    }
+    while (is_digit(n) || n == '.') {
+      if (n == '.' && ++points > 1)
+        lex.fail(fmt::format("bad number: '{}' has two decimal points", lex.quote(col)), col);
+      if (is_digit(n)) ++digits;
+      text += n;
+      if (text.size() > max_gcode_number_chars)
+        lex.fail(fmt::format("bad number after {}: longer than {} characters", c,
+                             max_gcode_number_chars),
+                 col);
+      lex.get(&last_col);
+      n = lex.peek(&ncol);
+    }
+    if (digits == 0) {
+      if (text.empty() && (is_letter(n) || n == '\0'))
+        lex.fail(fmt::format("{} word has no number: '{}'", c, lex.quote(col)), col);
+      lex.fail(fmt::format("bad number after {}: '{}'", c, lex.quote(col)), col);
+    }
+    if (n != '\0' && !is_letter(n))
+      lex.fail(fmt::format("bad number after {}: '{}'", c, lex.quote(col)), col);
+    if (n == 'E' && ncol == last_col + 1) {
+      // "1e400": exponent notation glued to the number
+      lex.fail(fmt::format("bad number after {}: '{}' (G-code numbers have no exponent)", c,
+                           lex.quote(col)),
+               col);
+    }
+    double value = 0.0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+      lex.fail(fmt::format("bad number after {}: '{}'", c, lex.quote(col)), col);
+    if (std::abs(value) > max_gcode_number)
+      lex.fail(fmt::format("number out of range after {}: '{}' (magnitude above {:g})", c,
+                           lex.quote(col), max_gcode_number),
+               col);
+    if (c == 'M' && ++m_words > max_m_words_per_line)
+      lex.fail(fmt::format("more than {} M words on one line", max_m_words_per_line), col);
+    if (c == 'G' && ++g_words > max_g_words_per_line)
+      lex.fail(fmt::format("more than {} G words on one line", max_g_words_per_line), col);
+    if (c != 'G' && c != 'M') {
+      int& first = seen_column[static_cast<std::size_t>(c - 'A')];
+      if (first != 0)
+        lex.fail(fmt::format("{} word repeated on this line (first at column {})", c, first), col);
+      first = col;
+    }
+    words.push_back({c, value, col});
+  }
+  return words;
+}
+
+struct GCode {
+  int code10 = 0;  ///< G number × 10: G5.1 → 51
+  int column = 0;
+  GroupKind group = GroupKind::motion;
+};
+
+std::string g_name(int code10) {
+  return code10 % 10 == 0 ? fmt::format("G{}", code10 / 10)
+                          : fmt::format("G{}.{}", code10 / 10, code10 % 10);
+}
+
+/// The modal group of a supported G code, or nullopt.
+std::optional<GroupKind> group_of(int code10) {
+  switch (code10) {
+    case 0: case 10: case 20: case 30: case 50: case 51: case 800: return GroupKind::motion;
+    case 170: case 180: case 190: return GroupKind::plane;
+    case 200: case 210: return GroupKind::units;
+    case 900: case 910: return GroupKind::distance;
+    case 901: case 911: return GroupKind::arc_distance;
+    case 400: case 410: case 420: case 411: case 421: return GroupKind::compensation;
+    case 40: return GroupKind::dwell;
+    case 930: case 940: case 950: return GroupKind::feed_mode;
+    case 610: case 611: case 640: return GroupKind::path_control;
+    case 540: return GroupKind::coordinate_system;
+    case 490: return GroupKind::tool_length;
+    default: return std::nullopt;
+  }
+}
+
+std::string_view ignored_reason(int code10) {
+  switch (code10) {
+    case 40: return "dwell";
+    case 930: case 940: case 950: return "feed rate mode";
+    case 610: case 611: case 640: return "path control mode";
+    case 540: return "the default work coordinate system";
+    case 490: return "tool length offset cancel";
+    default: return "";
+  }
+}
+
+/// The one pass over the program.
+class Reader {
+ public:
+  Reader(std::string_view text, std::string file, const GcodeReadOptions& options, ReadMode mode)
+      : text_(text), file_(std::move(file)), options_(options), mode_(mode) {}
+
+  void run() {
+    options_.validate();
+    if (text_.empty()) throw Error("the program is empty (0 bytes)", {file_, 1, 1});
+    std::size_t pos = 0;
+    if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 byte order mark
+    int line_no = 0;
+    while (pos <= text_.size()) {
+      const std::size_t nl = text_.find('\n', pos);
+      const std::size_t end = nl == std::string_view::npos ? text_.size() : nl;
+      std::string_view line = text_.substr(pos, end - pos);
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      ++line_no;
+      last_line_ = line_no;
+      if (ended_) {
+        const std::size_t first = line.find_first_not_of(" \t\r\f\v");
+        if (first != std::string_view::npos && line[first] != '%' && !noted_after_end_) {
+          note(fmt::format("line {}: text after M2/M30 ignored (the program ended at line {})",
+                           line_no, end_line_));
+          noted_after_end_ = true;
+        }
+      } else {
+        read_line(line, line_no);
+      }
+      if (nl == std::string_view::npos) break;
+      pos = nl + 1;
+    }
+    finish_notes();
+  }
+
+  std::vector<Segment> segments;
+  std::vector<geometry::SegmentOrigin> origins;
+  std::vector<geometry::CurveSpan> curves;
+  std::vector<std::string> notes;
+  bool inch = false;
+  int last_line_ = 0;
+  const std::string& file() const { return file_; }
+
+ private:
+  void note(std::string s) { notes.push_back(std::move(s)); }
+
+  void note_once(const std::string& key, const std::string& text) {
+    if (noted_.insert(key).second) note(text);
+  }
+
+  void read_line(std::string_view line, int line_no) {
+    const std::size_t first = line.find_first_not_of(" \t\f\v");
+    if (first != std::string_view::npos && line[first] == '%') return;  // program delimiter
+    LineLexer lex(line, line_no, file_);
+    const std::vector<Word> words = parse_words(lex);
+    if (words.empty()) return;
+    line_no_ = line_no;
+    block_column_ = words.front().column;
+    execute(words, lex);
+  }
+
+  SourceLocation at(int column) const { return {file_, line_no_, column}; }
+  [[noreturn]] void fail(const std::string& message, int column) const {
+    throw Error(message, at(column));
+  }
+
+  void execute(const std::vector<Word>& words, LineLexer& lex) {
+    // collect G codes by group and the other words by letter
+    std::vector<GCode> gcodes;
+    std::array<const Word*, 26> by_letter{};
+    for (const Word& w : words) {
+      if (w.letter == 'G') {
+        const double scaled = w.value * 10.0;
+        const double rounded = std::round(scaled);
+        if (std::abs(scaled - rounded) > gcode_number_tolerance || rounded < 0)
+          fail(fmt::format("unsupported G code '{}'", lex.quote(w.column)), w.column);
+        const int code10 = static_cast<int>(rounded);
+        const auto group = group_of(code10);
+        if (!group) fail(fmt::format("unsupported G code {}", g_name(code10)), w.column);
+        for (const GCode& g : gcodes)
+          if (g.group == *group)
+            fail(fmt::format("{} and {} on one line: they belong to the same modal group",
+                             g_name(g.code10), g_name(code10)),
+                 w.column);
+        gcodes.push_back({code10, w.column, *group});
+        continue;
+      }
+      if (w.letter == 'M') continue;
+      const int k = w.letter - 'A';
+      switch (w.letter) {
+        case 'X': case 'Y': case 'Z': case 'I': case 'J': case 'R': case 'P': case 'Q':
+        case 'F': case 'S': case 'T': case 'N':
+          break;
+        case 'K': fail("K word: arcs outside the XY plane are not supported", w.column);
+        case 'A': case 'B': case 'C': case 'U': case 'V': case 'W':
+          fail(fmt::format("{} word: only the X and Y axes are supported (2D contour)", w.letter),
+               w.column);
+        case 'O': fail("O words (subroutines, loops) are not supported", w.column);
+        default: fail(fmt::format("unknown word '{}'", lex.quote(w.column)), w.column);
+      }
+      by_letter[k] = &w;  // parse_words let each letter through once
+    }
+    auto word = [&](char letter) { return by_letter[letter - 'A']; };
+
+    // ignored words, each kind noted once
+    if (word('F')) note_once("F", "F words (feed rates) ignored: the planner sets the feed");
+    if (word('S')) note_once("S", "S words (spindle speed) ignored");
+    if (word('T')) note_once("T", "T words (tool selection) ignored");
+    if (word('N')) note_once("N", "N words (line numbers) ignored");
+    for (const Word& w : words) {
+      if (w.letter != 'M') continue;
+      if (w.value != std::floor(w.value))
+        fail(fmt::format("unsupported M code '{}'", lex.quote(w.column)), w.column);
+      const int m = static_cast<int>(w.value);
+      if (m == 98 || m == 99) fail(fmt::format("M{}: subprograms are not supported", m), w.column);
+      if (m == 2 || m == 30) {
+        ended_ = true;
+        end_line_ = line_no_;
+      } else {
+        note_once("M", "M words ignored (M2 and M30 end the program)");
+      }
+    }
+
+    // settings before motion, as RS274/NGC orders them
+    const GCode* motion_code = nullptr;
+    const GCode* dwell = nullptr;
+    const GCode* path_control = nullptr;
+    for (const GCode& g : gcodes) {
+      switch (g.code10) {
+        case 170: break;
+        case 180: case 190:
+          fail(fmt::format("{}: only the XY plane (G17) is supported", g_name(g.code10)),
+               g.column);
+        case 200:
+          unit_mm_ = mm_per_inch;
+          if (!inch) {
+            inch = true;
+            note(fmt::format("line {}: inch program (G20): coordinates converted to mm (x {})",
+                             line_no_, mm_per_inch));
+          }
+          break;
+        case 210: unit_mm_ = 1.0; break;
+        case 900: absolute_ = true; break;
+        case 910: absolute_ = false; break;
+        case 901: arc_absolute_ = true; break;
+        case 911: arc_absolute_ = false; break;
+        case 400: break;
+        case 410: case 420: case 411: case 421:
+          fail(fmt::format("{} (cutter radius compensation): the program must describe the part "
+                           "contour, not a compensated path; remove it, glassgrind compensates "
+                           "for the wheel itself",
+                           g_name(g.code10)),
+               g.column);
+        default:
+          if (g.group == GroupKind::motion) {
+            motion_code = &g;
+          } else {
+            if (g.group == GroupKind::dwell) dwell = &g;
+            if (g.group == GroupKind::path_control) path_control = &g;
+            note_once(g_name(g.code10), fmt::format("{} ignored ({} does not change the contour)",
+                                                    g_name(g.code10), ignored_reason(g.code10)));
+          }
+      }
+    }
+    if (dwell && !word('P')) fail("G4 (dwell) needs a P word", dwell->column);
+    if (motion_code) {
+      switch (motion_code->code10) {
+        case 0: motion_ = Motion::rapid; break;
+        case 10: motion_ = Motion::line; break;
+        case 20: motion_ = Motion::arc_cw; break;
+        case 30: motion_ = Motion::arc_ccw; break;
+        case 50: motion_ = Motion::cubic; break;
+        case 51: motion_ = Motion::quadratic; break;
+        default: motion_ = Motion::none; break;  // G80
+      }
+    }
+
+    const bool has_axes = word('X') || word('Y');
+    const bool is_arc = motion_ == Motion::arc_cw || motion_ == Motion::arc_ccw;
+    const bool is_spline = motion_ == Motion::cubic || motion_ == Motion::quadratic;
+    // which of I J R P Q this line's motion (or G4/G64) uses
+    auto allowed = [&](char letter) {
+      if (letter == 'P' && (dwell || path_control)) return true;
+      if (letter == 'Q' && path_control) return true;
+      if (!has_axes && !motion_code) return false;
+      switch (letter) {
+        case 'I': case 'J': return is_arc || is_spline;
+        case 'R': return is_arc;
+        case 'P': case 'Q': return motion_ == Motion::cubic;
+        default: return true;
+      }
+    };
+    if (!has_axes && motion_code && (is_arc || is_spline))
+      fail(fmt::format("{} needs an end point: give X and/or Y (a full circle ends at its start "
+                       "point)",
+                       g_name(motion_code->code10)),
+           motion_code->column);
+    for (char letter : {'I', 'J', 'R', 'P', 'Q'}) {
+      const Word* w = word(letter);
+      if (!w || allowed(letter)) continue;
+      if ((is_arc || is_spline) && !has_axes)
+        fail(fmt::format("{} word but no end point: give X and/or Y", letter), w->column);
+      fail(fmt::format("{} word is not used by {}", letter,
+                       motion_ == Motion::none ? std::string("any motion on this line")
+                                               : motion_name()),
+           w->column);
+    }
+    if (const Word* z = word('Z')) {
+      if (motion_ == Motion::rapid)
+        note_once("Z", "Z words on rapid moves ignored (the contour is 2D)");
+      else
+        fail("Z word on a feed move: the contour must lie in the XY plane", z->column);
+    }
+    if (!has_axes) return;
+    if (motion_ == Motion::none) {
+      const Word* w = word('X') ? word('X') : word('Y');
+      fail("X/Y without a motion mode: give G0, G1, G2, G3 or G5 first", w->column);
+    }
+
+    const int motion_column = motion_code ? motion_code->column : block_column_;
+    Vec2 target = pos_;
+    if (const Word* x = word('X')) target.x() = absolute_ ? x->value * unit_mm_ : pos_.x() + x->value * unit_mm_;
+    if (const Word* y = word('Y')) target.y() = absolute_ ? y->value * unit_mm_ : pos_.y() + y->value * unit_mm_;
+
+    switch (motion_) {
+      case Motion::rapid: rapid(target, motion_column); break;
+      case Motion::line: line(target); break;
+      case Motion::arc_cw: case Motion::arc_ccw:
+        arc(target, motion_ == Motion::arc_ccw, word('I'), word('J'), word('R'), motion_column);
+        break;
+      case Motion::cubic: cubic(target, word('I'), word('J'), word('P'), word('Q'), motion_column); break;
+      case Motion::quadratic: quadratic(target, word('I'), word('J'), motion_column); break;
+      case Motion::none: break;
+    }
+  }
+
+  std::string motion_name() const {
+    switch (motion_) {
+      case Motion::rapid: return "G0";
+      case Motion::line: return "G1";
+      case Motion::arc_cw: return "G2";
+      case Motion::arc_ccw: return "G3";
+      case Motion::cubic: return "G5";
+      case Motion::quadratic: return "G5.1";
+      case Motion::none: return "no motion";
+    }
+    return "?";
+  }
+
+  void rapid(const Vec2& target, int column) {
+    last_spline_pq_.reset();
+    positioned_ = true;
+    if ((target - pos_).norm() <= zero_move_tolerance_mm) return;
+    if (mode_ == ReadMode::contour && feed_started_ && !retracted_) {
+      const double gap = (pos_ - first_feed_start_).norm();
+      if (gap > geometry::closure_tolerance_mm)
+        fail(fmt::format("rapid move (G0) inside the contour: the feed moves so far end at {}, "
+                         "{:.4f} mm from where they started at {}; the program must be one "
+                         "closed contour, with G0 only before it or after it closes",
+                         fmt_point(pos_), gap, fmt_point(first_feed_start_)),
+             column);
+      retracted_ = true;
+      note(fmt::format("line {}: the G0 after the closed contour is taken as the final retract; "
+                       "later rapid moves are ignored",
+                       line_no_));
+    }
+    pos_ = target;
+    positioned_ = true;
+  }
+
+  /// Bookkeeping before any feed move.
+  void start_feed() {
+    if (mode_ == ReadMode::contour && retracted_)
+      fail("feed move after the final retract: the program holds more than one contour (only "
+           "one closed contour per program)",
+           block_column_);
+    if (!feed_started_) {
+      feed_started_ = true;
+      first_feed_start_ = pos_;
+      if (!positioned_)
+        note(fmt::format("the first feed move (line {}) starts from {}: no G0 positioned the "
+                         "wheel before it",
+                         line_no_, fmt_point(pos_)));
+    }
+  }
+
+  void push(const Segment& s) {
+    segments.push_back(s);
+    origins.push_back({line_no_, block_column_});
+  }
+
+  void dropped_zero_move() {
+    ++zero_moves_;
+    if (zero_move_lines_.size() < max_listed_lines) zero_move_lines_.push_back(line_no_);
+  }
+
+  void line(const Vec2& target) {
+    start_feed();
+    last_spline_pq_.reset();
+    if ((target - pos_).norm() <= zero_move_tolerance_mm) {
+      dropped_zero_move();
+    } else {
+      push(Segment::line(pos_, target));
+    }
+    pos_ = target;
+  }
+
+  void arc(const Vec2& target, bool ccw, const Word* i, const Word* j, const Word* r, int column) {
+    start_feed();
+    last_spline_pq_.reset();
+    const std::string name = ccw ? "G3" : "G2";
+    if (r && (i || j))
+      fail(fmt::format("{} has both I/J and R: give the centre or the radius, not both", name),
+           r->column);
+    if (!r && !i && !j)
+      fail(fmt::format("{} needs a centre (I and J) or a radius (R)", name), column);
+    const Vec2 s = pos_, e = target;
+    const double chord = (e - s).norm();
+    Segment seg;
+    if (r) {
+      const double radius = std::abs(r->value) * unit_mm_;
+      if (radius <= zero_move_tolerance_mm) fail(fmt::format("{} with R = 0: zero-radius arc", name), r->column);
+      if (chord <= zero_move_tolerance_mm)
+        fail(fmt::format("{} with R cannot make a full circle (the end point is the start "
+                         "point): use I and J",
+                         name),
+             r->column);
+      const double half = 0.5 * chord;
+      if (radius < half - arc_radius_tolerance_mm)
+        fail(fmt::format("{}: R = {:.4f} mm is less than half the distance to the end point "
+                         "({:.4f} mm): no such arc",
+                         name, radius, half),
+             r->column);
+      const double h = std::sqrt(std::max(0.0, radius * radius - half * half));
+      const Vec2 u = (e - s) / chord, m = 0.5 * (s + e);
+      const bool left = ccw != (r->value < 0.0);  // R < 0: the arc over 180°
+      const Vec2 c = m + h * (left ? geometry::perp_left(u) : geometry::perp_right(u));
+      seg = Segment::arc_through(s, e, c, ccw);
+      seg.end = e;
+    } else {
+      Vec2 c;
+      if (arc_absolute_) {
+        if (!i || !j)
+          fail(fmt::format("{} in G90.1 (absolute centre) mode needs both I and J", name),
+               (i ? i : j)->column);
+        c = Vec2(i->value, j->value) * unit_mm_;
+      } else {
+        c = s + Vec2(i ? i->value : 0.0, j ? j->value : 0.0) * unit_mm_;
+      }
+      const double r0 = (s - c).norm(), r1 = (e - c).norm();
+      if (r0 <= zero_move_tolerance_mm)
+        fail(fmt::format("{}: zero-radius arc (the centre is the start point)", name), column);
+      const double tol = std::max(arc_radius_tolerance_mm, arc_radius_tolerance_fraction * r0);
+      if (std::abs(r1 - r0) > tol)
+        fail(fmt::format("{}: inconsistent arc: the start point is {:.4f} mm from the centre but "
+                         "the end point is {:.4f} mm (they differ by {:.4f} mm; the tolerance is "
+                         "{:.4f} mm)",
+                         name, r0, r1, std::abs(r1 - r0), tol),
+             column);
+      if (chord <= zero_move_tolerance_mm) {
+        seg = Segment::arc(c, r0, geometry::angle_of(s - c), ccw ? geometry::two_pi : -geometry::two_pi);
+        seg.start = seg.end = s;
+        note_once("full-circle", fmt::format("line {}: full circle (end point = start point)", line_no_));
+      } else {
+        // equal radii: move the centre onto the chord's perpendicular bisector
+        // when that is a small correction
+        const Vec2 u = (e - s) / chord, m = 0.5 * (s + e);
+        const double shift = (c - m).dot(u);
+        if (std::abs(shift) <= std::max(tol, centre_shift_fraction * r0)) c -= shift * u;
+        seg = Segment::arc_through(s, e, c, ccw);
+        seg.end = e;
+      }
+    }
+    push(seg);
+    pos_ = e;
+  }
+
+  void push_curve(const geometry::CubicBezier& bez, int column) {
+    std::vector<Segment> fit;
+    try {
+      fit = geometry::fit_biarcs(bez, options_.curve_tolerance_mm);
+    } catch (const Error& err) {
+      fail(err.message(), column);
+    }
+    if (fit.empty()) {
+      dropped_zero_move();
+      return;
+    }
+    geometry::CurveSpan span;
+    span.first_segment = segments.size();
+    for (const Segment& s : fit) push(s);
+    span.last_segment = segments.size() - 1;
+    span.start_tangent = fit.front().start_tangent();
+    span.end_tangent = fit.back().end_tangent();
+    span.tolerance_mm = options_.curve_tolerance_mm;
+    curves.push_back(span);
+    ++spline_blocks_;
+    spline_arcs_ += fit.size();
+    if (first_spline_line_ == 0) first_spline_line_ = line_no_;
+    last_spline_line_ = line_no_;
+  }
+
+  void cubic(const Vec2& target, const Word* i, const Word* j, const Word* p, const Word* q,
+             int column) {
+    start_feed();
+    if (!p || !q)
+      fail("G5 needs P and Q (the second control point, as an offset from the end point)",
+           p ? p->column : q ? q->column : column);
+    if (bool(i) != bool(j))
+      fail("G5 needs both I and J (the first control point, as an offset from the start point), "
+           "or neither after another G5",
+           (i ? i : j)->column);
+    Vec2 ij;
+    if (i) {
+      ij = Vec2(i->value, j->value) * unit_mm_;
+    } else {
+      if (!last_spline_pq_)
+        fail("G5 without I and J must follow another G5 (I J then mirror its P Q)", column);
+      ij = -*last_spline_pq_;
+    }
+    const Vec2 pq = Vec2(p->value, q->value) * unit_mm_;
+    const geometry::CubicBezier bez{pos_, pos_ + ij, target + pq, target};
+    push_curve(bez, column);
+    last_spline_pq_ = pq;
+    pos_ = target;
+  }
+
+  void quadratic(const Vec2& target, const Word* i, const Word* j, int column) {
+    start_feed();
+    last_spline_pq_.reset();
+    if (!i || !j)
+      fail("G5.1 needs both I and J (the control point, as an offset from the start point)",
+           i ? i->column : j ? j->column : column);
+    const Vec2 ctrl = pos_ + Vec2(i->value, j->value) * unit_mm_;
+    // the quadratic as a cubic (degree elevation)
+    const geometry::CubicBezier bez{pos_, pos_ + (2.0 / 3.0) * (ctrl - pos_),
+                                    target + (2.0 / 3.0) * (ctrl - target), target};
+    push_curve(bez, column);
+    pos_ = target;
+  }
+
+  void finish_notes() {
+    if (zero_moves_ > 0) {
+      std::string lines;
+      for (std::size_t k = 0; k < zero_move_lines_.size(); ++k)
+        lines += fmt::format("{}{}", k ? ", " : "", zero_move_lines_[k]);
+      if (zero_moves_ > zero_move_lines_.size()) lines += ", ...";
+      note(fmt::format("{} zero-length move{} dropped (line{} {})", zero_moves_,
+                       zero_moves_ == 1 ? "" : "s", zero_moves_ == 1 ? "" : "s", lines));
+    }
+    if (spline_blocks_ > 0)
+      note(fmt::format("{} spline block{} (G5/G5.1, lines {}-{}) fitted with {} arcs and lines "
+                       "within {} mm",
+                       spline_blocks_, spline_blocks_ == 1 ? "" : "s", first_spline_line_,
+                       last_spline_line_, spline_arcs_, options_.curve_tolerance_mm));
+  }
+
+  std::string_view text_;
+  std::string file_;
+  GcodeReadOptions options_;
+  ReadMode mode_;
+
+  Vec2 pos_ = Vec2::Zero();
+  double unit_mm_ = 1.0;
+  bool absolute_ = true;
+  bool arc_absolute_ = false;
+  Motion motion_ = Motion::none;
+  bool positioned_ = false;
+  bool feed_started_ = false;
+  bool retracted_ = false;
+  bool ended_ = false;
+  bool noted_after_end_ = false;
+  int end_line_ = 0;
+  Vec2 first_feed_start_ = Vec2::Zero();
+  std::optional<Vec2> last_spline_pq_;
+  int line_no_ = 0;
+  int block_column_ = 1;
+  std::set<std::string> noted_;
+  std::size_t zero_moves_ = 0;
+  std::vector<int> zero_move_lines_;
+  std::size_t spline_blocks_ = 0, spline_arcs_ = 0;
+  int first_spline_line_ = 0, last_spline_line_ = 0;
+};
+
+[[noreturn]] void no_feed_moves(const Reader& r) {
+  throw Error("no feed moves (G1, G2, G3, G5): the program describes no contour",
+              {r.file(), std::max(r.last_line_, 1), 1});
+}
+
+}  // namespace
+
+void GcodeReadOptions::validate() const {
+  if (!std::isfinite(curve_tolerance_mm) || curve_tolerance_mm < geometry::min_biarc_tolerance_mm)
+    throw Error(fmt::format("curve_tolerance_mm = {} is out of range: it must be at least {} mm",
+                            curve_tolerance_mm, geometry::min_biarc_tolerance_mm));
+}
+
+GcodeProgram read_gcode(std::string_view text, std::string filename,
+                        const GcodeReadOptions& options) {
+  Reader r(text, std::move(filename), options, ReadMode::contour);
+  r.run();
+  if (r.segments.empty()) no_feed_moves(r);
+  GcodeProgram out;
+  out.contour.segments = std::move(r.segments);
+  out.contour.origins = std::move(r.origins);
+  out.contour.source = r.file();
+  geometry::validate_closed(out.contour);
+  out.curves = std::move(r.curves);
+  out.notes = std::move(r.notes);
+  out.inch = r.inch;
+  out.notes.push_back(fmt::format("contour: {} elements, {}, enclosing {:.1f} mm^2",
+                                  out.contour.segments.size(),
+                                  out.contour.is_ccw() ? "counter-clockwise" : "clockwise",
+                                  std::abs(out.contour.signed_area_mm2())));
+  return out;
+}
+
+GcodePath read_gcode_path(std::string_view text, std::string filename,
+                          const GcodeReadOptions& options) {
+  Reader r(text, std::move(filename), options, ReadMode::path);
+  r.run();
+  if (r.segments.empty()) no_feed_moves(r);
+  GcodePath out;
+  out.segments = std::move(r.segments);
+  out.origins = std::move(r.origins);
+  out.curves = std::move(r.curves);
+  out.source = r.file();
+  out.notes = std::move(r.notes);
+  out.inch = r.inch;
+  return out;
+}
+
+GcodeProgram read_gcode_file(const std::filesystem::path& path, const GcodeReadOptions& options) {
+  const std::string name = path.string();
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw Error(fmt::format("cannot open the program: {}",
+                            ec ? ec.message() : std::string("no such file")),
+                {name, 0, 0});
+  if (std::filesystem::is_directory(status))
+    throw Error("cannot open the program: it is a directory", {name, 0, 0});
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("cannot open the program: {}", std::strerror(errno)), {name, 0, 0});
+  std::string text;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_gcode_file_bytes)
+      throw Error(fmt::format("the program is larger than {} MB: refusing to read it",
+                              max_gcode_file_bytes / (1024 * 1024)),
+                  {name, 0, 0});
+  }
+  if (in.bad()) throw Error("cannot read the program: read error", {name, 0, 0});
+  if (text.empty()) throw Error("the file is empty (0 bytes)", {name, 1, 1});
+  return read_gcode(text, name, options);
+}
+
+}  // namespace glassgrind::planner
