@@ -1,0 +1,333 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Writes the scenario folders whose parts and expectations follow from closed
+forms: the paper's equations (re-derived here independently of the C++ code),
+the trapezoidal time L/v + v/a, offset path lengths, and h_eq on arcs.
+
+Run it from the repository root: python3 scenarios/derive.py
+It rewrites scenarios/<name>/scenario.toml and the part program for every
+scenario below (not curtain-wall, whose numbers come from NOTES.md).
+"""
+import math
+import os
+
+RT, DC, VMAX, AX, AY = 75.0, 0.13, 60.0, 50.0, 50.0  # section 4, mm and s
+LEAD = 5.0
+ROOT = os.path.dirname(os.path.abspath(__file__))
+
+
+def corner(phi_deg, rt=RT, dc=DC, vmax=VMAX, ax=AX, ay=AY):
+    """Eqs 2, 4, 13, 14, 17, 20, 21 (with R_T, eq 22), 23 for one corner; where
+    v_c1 < v_c2, theta1 solves eq 21 for v_trans = v_c1(theta1) by bisection."""
+    phi = math.radians(phi_deg)
+    d = dc / math.sin(phi)
+    a = math.hypot(ax, ay)
+    vc2 = phi_deg / 90 * vmax
+
+    def radii(t1):
+        big = (rt * (math.sin(t1) - math.cos(phi)) + (rt + d) * math.cos(t1 + phi)) / (
+            math.sin(t1) - math.cos(phi) + math.cos(t1 + phi))
+        small = (big * math.sin(t1) - (rt + d) * math.cos(phi)) / (math.sin(t1) - math.cos(phi))
+        return big, small
+
+    t1 = (vmax ** 2 - vc2 ** 2) / (2 * a * rt)
+    big, small = radii(t1)
+    vc1 = math.sqrt(min(ax, ay) * small)
+    if vc1 < vc2:
+        lo, hi = t1, math.pi / 2 - phi - 1e-9
+        g = lambda t: (vmax ** 2 - min(ax, ay) * radii(t)[1]) / (2 * a * rt) - t
+        for _ in range(200):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if g(mid) > 0 else (lo, mid)
+        t1 = hi
+        big, small = radii(t1)
+        vc1 = math.sqrt(min(ax, ay) * small)
+    if not (math.pi / 2 - phi - t1 > 0 and small > 0):
+        raise ValueError(f"phi = {phi_deg}: no valid four-arc corner")
+    return dict(phi_deg=phi_deg, d_mm=d, theta1_deg=math.degrees(t1),
+                theta2_deg=90 - phi_deg - math.degrees(t1), R_mm=big, r_mm=small,
+                v_c1_mm_per_min=vc1 * 60, v_c2_mm_per_min=vc2 * 60,
+                v_trans_mm_per_min=min(vc1, vc2) * 60)
+
+
+def rest_to_rest_s(length, v=VMAX, a=math.hypot(AX, AY)):
+    """Time of a move from rest to rest: trapezoid L/v + v/a, or triangle 2 sqrt(L/a)."""
+    return length / v + v / a if length >= v * v / a else 2 * math.sqrt(length / a)
+
+
+def fmt(v):
+    s = f"{v:.9f}".rstrip("0").rstrip(".")
+    return "0" if s in ("-0", "") else s
+
+
+def polygon_ngc(title, pts):
+    lines = ["%", f"({title})", "G21 G90 G17 G40", "F3600", f"G0 X{fmt(pts[0][0])} Y{fmt(pts[0][1])}"]
+    for p in pts[1:] + pts[:1]:
+        lines.append(f"G1 X{fmt(p[0])} Y{fmt(p[1])}")
+    return "\n".join(lines + ["M2", "%"]) + "\n"
+
+
+def header(name, description, program, strategies=("four-arc",), vmax=3600.0, ax=AX, ay=AY, extra=""):
+    strat = ", ".join(f'"{s}"' for s in strategies)
+    return f'''# Written by scenarios/derive.py: the expectations follow from closed forms
+# (see the comments); edit derive.py and run it again rather than this file.
+name = "{name}"
+description = "{description}"
+
+[part]
+program = "{program}"
+
+[wheel]
+radius_mm = {RT}
+
+[process]
+depth_mm = {DC}
+glass_thickness_mm = 12.0
+
+[machine]
+v_max_mm_per_min = {vmax}
+accel_x_mm_per_s2 = {ax}
+accel_y_mm_per_s2 = {ay}
+period_s = 0.001
+
+[planner]
+strategies = [{strat}]
+aux_line_mm = 10.0
+lead_in_mm = {LEAD}
+{extra}
+[expect]
+'''
+
+
+def corner_expect(strategy, idx, c, keys=("phi_deg", "d_mm", "theta1_deg", "theta2_deg", "R_mm", "r_mm",
+                                          "v_c2_mm_per_min", "v_trans_mm_per_min")):
+    tol = dict(phi_deg=1e-7, d_mm=1e-7, theta1_deg=1e-6, theta2_deg=1e-6, R_mm=1e-6, r_mm=1e-6,
+               v_c1_mm_per_min=1e-5, v_c2_mm_per_min=1e-6, v_trans_mm_per_min=1e-5)
+    return "".join(f'"runs.{strategy}.corners.{idx}.{k}" = {{ value = {c[k]!r}, abs = {tol[k]} }}\n' for k in keys)
+
+
+def write(name, toml, files):
+    d = os.path.join(ROOT, name)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "scenario.toml"), "w") as f:
+        f.write(toml)
+    for fname, text in files.items():
+        with open(os.path.join(d, fname), "w") as f:
+            f.write(text)
+
+
+def rectangle_extend_time(w, h):
+    """extend: stops at every P; the pieces between stops are straight: the
+    offset rectangle (w + 2 R_T) x (h + 2 R_T), entered at the middle of a long side."""
+    W, H = w + 2 * RT, h + 2 * RT
+    pieces = [W / 2, H, W, H, W / 2]
+    return sum(rest_to_rest_s(p) for p in pieces) + 2 * rest_to_rest_s(LEAD)
+
+
+def main():
+    # --- a 1000 x 600 mm rectangle: phi = 45 at four line-line corners --------
+    w, h = 1000.0, 600.0
+    c45 = corner(45.0)
+    t = header("rectangle", "1000 x 600 mm rectangle, phi = 45 deg, all three strategies", "rectangle.ngc",
+               ("four-arc", "pivot", "extend"))
+    t += '"runs.four-arc.summary.convex_corners" = { value = 4, abs = 0.5 }\n'
+    for i in range(1, 5):
+        t += corner_expect("four-arc", i, c45)
+    # pivot: offset path = perimeter + one full circle of R_T, plus lead-in and lead-out
+    t += f'"runs.pivot.summary.path_length_mm" = {{ value = {2 * (w + h) + 2 * math.pi * RT + 2 * LEAD!r}, abs = 1e-6 }}\n'
+    # extend: the offset lines meet at P, R_T beyond each end of each edge
+    t += f'"runs.extend.summary.path_length_mm" = {{ value = {2 * (w + h) + 8 * RT + 2 * LEAD!r}, abs = 1e-6 }}\n'
+    t += f'"runs.extend.summary.cycle_time_s" = {{ value = {rectangle_extend_time(w, h)!r}, abs = 0.002 }}\n'
+    for s in ("four-arc", "pivot", "extend"):
+        # a straight edge is ground exactly d_c deep; nothing is left, nothing gouged
+        t += f'"runs.{s}.summary.mean_h_eq_on_edges_mm" = {{ value = {DC}, abs = 0.002 }}\n'
+        t += f'"runs.{s}.summary.max_undercut_mm" = {{ max = 0.001 }}\n'
+        t += f'"runs.{s}.summary.max_overcut_mm" = {{ max = 1e-4 }}\n'
+        t += f'"runs.{s}.summary.conservation_error_rel" = {{ max = 1e-6 }}\n'
+        t += f'"runs.{s}.summary.max_angle_error_deg" = {{ max = 0.1 }}\n'
+    t += '''
+[[order]]
+metric = "summary.tip_contact_length_mm"
+increasing = ["four-arc", "pivot"]
+
+[[order]]
+metric = "summary.cycle_time_s"
+increasing = ["pivot", "four-arc", "extend"]
+'''
+    write("rectangle", t, {"rectangle.ngc": polygon_ngc("1000 x 600 mm rectangle", [(0, 0), (w, 0), (w, h), (0, h)])})
+
+    # --- the same rectangle at three feeds: theta1 grows, v_trans follows eq 20 ----------
+    for vmax in (2400.0, 3600.0, 4800.0):
+        c = corner(45.0, vmax=vmax / 60)
+        name = f"rectangle-vmax-{int(vmax)}"
+        t = header(name, f"the rectangle at v_max = {vmax:.0f} mm/min: theta1 and v_trans follow eqs 20-21",
+                   "../rectangle/rectangle.ngc", vmax=vmax, extra="\n[simulation]\nremoval = false\n")
+        t += corner_expect("four-arc", 1, c)
+        t += f'"runs.four-arc.corners.1.v_approach_mm_per_min" = {{ value = {vmax}, abs = 1e-9 }}\n'
+        write(name, t, {})
+
+    # --- a very sharp triangle: a right triangle with a 20 deg angle (phi = 10) -------
+    L = 1000.0
+    pts = [(0.0, 0.0), (L, 0.0), (L, L * math.tan(math.radians(20)))]
+    t = header("triangle-sharp", "right triangle with a 20 deg tip (phi = 10, 45 and 35 deg)", "triangle.ngc",
+               ("four-arc", "pivot"))
+    t += '"runs.four-arc.summary.convex_corners" = { value = 3, abs = 0.5 }\n'
+    t += '"runs.four-arc.summary.fallback_corners" = { max = 0 }\n'
+    t += '"runs.four-arc.summary.max_overcut_mm" = { max = 1e-4 }\n'
+    t += '"runs.four-arc.summary.max_angle_error_deg" = { max = 0.1 }\n'
+    t += "".join(corner_expect_sorted("four-arc", pts, [10.0, 45.0, 35.0]))
+    t += '\n[[order]]\nmetric = "summary.tip_contact_length_mm"\nincreasing = ["four-arc", "pivot"]\n'
+    write("triangle-sharp", t, {"triangle.ngc": polygon_ngc("right triangle with a 20 deg tip", pts)})
+
+    # --- a regular 20-gon: phi = 81 deg, where eq 21 has no valid arcs: the fallback ---
+    n, rad = 20, 300.0
+    pts = [(rad * math.cos(2 * math.pi * k / n), rad * math.sin(2 * math.pi * k / n)) for k in range(n)]
+    phi = 90 - 180 / n
+    room = 90 - phi
+    theta1 = 0.5 * room  # fallback_theta1_fraction = 0.5
+    # with theta1 fixed by the fallback: eqs 13, 14, 17, 23 and eq 19 for the approach speed
+    phr, t1 = math.radians(phi), math.radians(theta1)
+    d = DC / math.sin(phr)
+    big = (RT * (math.sin(t1) - math.cos(phr)) + (RT + d) * math.cos(t1 + phr)) / (
+        math.sin(t1) - math.cos(phr) + math.cos(t1 + phr))
+    small = (big * math.sin(t1) - (RT + d) * math.cos(phr)) / (math.sin(t1) - math.cos(phr))
+    vtrans = min(math.sqrt(min(AX, AY) * small), phi / 90 * VMAX)
+    vapp = math.sqrt(vtrans ** 2 + 2 * math.hypot(AX, AY) * RT * t1)
+    t = header("polygon-blunt-fallback", "regular 20-gon: phi = 81 deg, beyond the paper's construction",
+               "polygon20.ngc")
+    t += f'"runs.four-arc.summary.fallback_corners" = {{ value = {n}, abs = 0.5 }}\n'
+    t += f'"runs.four-arc.corners.1.theta1_deg" = {{ value = {theta1!r}, abs = 1e-9 }}\n'
+    t += f'"runs.four-arc.corners.1.R_mm" = {{ value = {big!r}, abs = 1e-6 }}\n'
+    t += f'"runs.four-arc.corners.1.r_mm" = {{ value = {small!r}, abs = 1e-6 }}\n'
+    t += f'"runs.four-arc.corners.1.v_trans_mm_per_min" = {{ value = {vtrans * 60!r}, abs = 1e-5 }}\n'
+    t += f'"runs.four-arc.corners.1.v_approach_mm_per_min" = {{ value = {vapp * 60!r}, abs = 1e-5 }}\n'
+    t += '"runs.four-arc.summary.violations_speed" = { max = 0 }\n'
+    t += '"runs.four-arc.summary.max_overcut_mm" = { max = 1e-4 }\n'
+    write("polygon-blunt-fallback", t, {"polygon20.ngc": polygon_ngc("regular 20-gon, circumradius 300 mm", pts)})
+
+    # --- v_c1 binds: slow axes, an obtuse triangle tip (phi = 65 deg) -----------------
+    pts = [(0.0, 0.0), (600.0, 0.0), (300.0, 300.0 * math.tan(math.radians(25)))]
+    cs = corner(65.0, ax=25.0, ay=25.0)
+    assert cs["v_c1_mm_per_min"] < cs["v_c2_mm_per_min"] and cs["theta2_deg"] > 0
+    t = header("slow-axes-vc1", "obtuse triangle (130 deg tip, phi = 65 deg) on 25 mm/s^2 axes: v_c1 < v_c2",
+               "triangle-obtuse.ngc", ax=25.0, ay=25.0, extra="\n[simulation]\nremoval = false\n")
+    # the path starts on the base: corner 1 is the base's end, corner 2 the 130 deg tip
+    t += corner_expect("four-arc", 2, cs, keys=("phi_deg", "theta1_deg", "R_mm", "r_mm", "v_c1_mm_per_min",
+                                                "v_c2_mm_per_min", "v_trans_mm_per_min"))
+    t += '"runs.four-arc.corners.2.fallback" = { max = 0 }\n'
+    write("slow-axes-vc1", t, {"triangle-obtuse.ngc": polygon_ngc("triangle with a 130 deg tip", pts)})
+
+    # --- a full circle: no corners; h_eq on an arc is d_c scaled by the radii --------
+    rc = 300.0
+    L = 2 * math.pi * (rc + RT)
+    t = header("circle", "a 600 mm disc: no corners", "circle.ngc", extra="")
+    t += '"runs.four-arc.summary.convex_corners" = { value = 0, abs = 0.5 }\n'
+    t += f'"runs.four-arc.summary.path_length_mm" = {{ value = {L + 2 * LEAD!r}, abs = 1e-6 }}\n'
+    t += f'"runs.four-arc.summary.cycle_time_s" = {{ value = {rest_to_rest_s(L) + 2 * rest_to_rest_s(LEAD)!r}, abs = 0.002 }}\n'
+    # the stock ring between rc and rc + d_c, swept by a centre on radius rc + R_T
+    heq = DC * (rc + DC / 2) / (rc + RT)
+    t += f'"runs.four-arc.summary.mean_h_eq_on_edges_mm" = {{ value = {heq!r}, abs = 0.001 }}\n'
+    t += f'"runs.four-arc.summary.max_a_e_mm" = {{ value = {DC}, abs = 0.002 }}\n'
+    t += '"runs.four-arc.summary.max_undercut_mm" = { max = 0.001 }\n'
+    circle = ["%", "(600 mm disc)", "G21 G90 G17", "G0 X300 Y0", "G3 X300 Y0 I-300 J0 F3600", "M2", "%"]
+    write("circle", t, {"circle.ngc": "\n".join(circle) + "\n"})
+
+    # --- line-arc corners: a D shape; arc-arc corners: a lens ---------------------------
+    rd = 400.0
+    dshape = ["%", "(D shape: a half disc of radius 400 mm on its diameter)", "G21 G90 G17", "G0 X-400 Y0",
+              "G1 X400 Y0 F3600", "G3 X-400 Y0 I-400 J0", "M2", "%"]
+    t = header("d-shape-line-arc", "half disc: two line-arc corners with phi = 45 deg (eq 28)", "dshape.ngc",
+               ("four-arc", "pivot"))
+    t += '"runs.four-arc.summary.convex_corners" = { value = 2, abs = 0.5 }\n'
+    for i in (1, 2):
+        t += corner_expect("four-arc", i, c45)
+    t += '"runs.four-arc.summary.max_overcut_mm" = { max = 1e-4 }\n'
+    t += '"runs.four-arc.summary.max_undercut_mm" = { max = 0.001 }\n'
+    t += '\n[[order]]\nmetric = "summary.tip_contact_length_mm"\nincreasing = ["four-arc", "pivot"]\n'
+    write("d-shape-line-arc", t, {"dshape.ngc": "\n".join(dshape) + "\n"})
+
+    chord, rl = 800.0, 600.0
+    alpha = math.degrees(math.asin(chord / 2 / rl))  # tangent angle of each arc to the chord at a tip
+    sag_centre = math.sqrt(rl ** 2 - (chord / 2) ** 2)
+    cl = corner(alpha)
+    lens = ["%", "(lens: two arcs of radius 600 mm on an 800 mm chord)", "G21 G90 G17", "G0 X-400 Y0",
+            f"G3 X400 Y0 I400 J{fmt(sag_centre)} F3600", f"G3 X-400 Y0 I-400 J{fmt(-sag_centre)}", "M2", "%"]
+    t = header("lens-arc-arc", f"lens: two arc-arc corners with phi = {alpha:.4f} deg", "lens.ngc")
+    t += '"runs.four-arc.summary.convex_corners" = { value = 2, abs = 0.5 }\n'
+    for i in (1, 2):
+        t += corner_expect("four-arc", i, cl)
+    t += '"runs.four-arc.summary.max_overcut_mm" = { max = 1e-4 }\n'
+    write("lens-arc-arc", t, {"lens.ngc": "\n".join(lens) + "\n"})
+
+    # --- a concave notch the wheel fits, and a twin where it does not ------------------
+    def notch(width):
+        x0, x1 = 500 - width / 2, 500 + width / 2
+        return [(0, 0), (1000, 0), (1000, 600), (x1, 600), (x1, 400), (x0, 400), (x0, 600), (0, 600)]
+    t = header("notch-fits", "rectangle with a 200 mm wide notch: the 150 mm wheel fits", "notch.ngc")
+    t += '"runs.four-arc.summary.convex_corners" = { value = 6, abs = 0.5 }\n'
+    t += '"runs.four-arc.summary.max_overcut_mm" = { max = 1e-4 }\n'
+    t += '"runs.four-arc.summary.violations_speed" = { max = 0 }\n'
+    write("notch-fits", t, {"notch.ngc": polygon_ngc("notch 200 mm wide, 200 deep", notch(200.0))})
+    t = header("notch-too-narrow", "the notch at 100 mm: narrower than the 150 mm wheel", "notch.ngc")
+    t += 'error = "does not fit"\n'
+    write("notch-too-narrow", t, {"notch.ngc": polygon_ngc("notch 100 mm wide, 200 deep", notch(100.0))})
+
+    # --- short moves: chamfers shorter than the deceleration they need -----------------
+    cw, ch, cc = 800.0, 500.0, 3.0
+    pts = [(cc, 0), (cw - cc, 0), (cw, cc), (cw, ch - cc), (cw - cc, ch), (cc, ch), (0, ch - cc), (0, cc)]
+    t = header("chamfer-short-moves", "800 x 500 mm with 3 mm chamfers: moves shorter than a stop from v_max",
+               "chamfer.ngc", ("extend", "four-arc"))
+    # extend stops at each P: the offset lines of a chamfer meet 75 tan(22.5 deg) beyond each end
+    reach = RT * math.tan(math.radians(22.5))
+    cl_ = cc * math.sqrt(2)
+    W, H = cw - 2 * cc + 2 * reach, ch - 2 * cc + 2 * reach
+    pieces = [W / 2, cl_ + 2 * reach, H, cl_ + 2 * reach, W, cl_ + 2 * reach, H, cl_ + 2 * reach, W / 2]
+    t += f'"runs.extend.summary.cycle_time_s" = {{ value = {sum(rest_to_rest_s(p) for p in pieces) + 2 * rest_to_rest_s(LEAD)!r}, abs = 0.002 }}\n'
+    t += '"runs.extend.summary.violations_speed" = { max = 0 }\n'
+    t += '"runs.four-arc.summary.convex_corners" = { value = 8, abs = 0.5 }\n'
+    t += corner_expect("four-arc", 1, corner(67.5))
+    t += '"runs.four-arc.summary.max_overcut_mm" = { max = 1e-4 }\n'
+    write("chamfer-short-moves", t, {"chamfer.ngc": polygon_ngc("800 x 500 with 3 mm chamfers", pts)})
+
+    # --- the rectangle as a DXF drawing: the same numbers as the .ngc -------------------
+    t = header("rectangle-dxf", "the 1000 x 600 mm rectangle read from a DXF of LINE entities", "rectangle.dxf",
+               extra="\n[simulation]\nremoval = false\n")
+    for i in range(1, 5):
+        t += corner_expect("four-arc", i, c45)
+    t += f'"runs.four-arc.summary.path_length_mm" = {{ value = {path_length_four_arc_rectangle(w, h, c45)!r}, abs = 1e-6 }}\n'
+    write("rectangle-dxf", t, {"rectangle.dxf": dxf_lines([(0, 0), (w, 0), (w, h), (0, h)])})
+
+
+def path_length_four_arc_rectangle(w, h, c):
+    """Edges offset by R_T, plus at each corner 2 R theta1 + 2 r theta2, plus lead-in and -out."""
+    t1, t2 = math.radians(c["theta1_deg"]), math.radians(c["theta2_deg"])
+    return 2 * (w + h) + 4 * (2 * c["R_mm"] * t1 + 2 * c["r_mm"] * t2) + 2 * LEAD
+
+
+def corner_expect_sorted(strategy, pts, phis):
+    """The triangle's corners in path order: the path starts at the middle of
+    the longest edge; the first corner met is that edge's end."""
+    n = len(pts)
+    lengths = [math.dist(pts[i], pts[(i + 1) % n]) for i in range(n)]
+    first = max(range(n), key=lambda i: (lengths[i], -i))
+    out = []
+    for k in range(n):
+        vertex = (first + 1 + k) % n
+        out.append(corner_expect(strategy, k + 1, corner(phis[vertex])))
+    return out
+
+
+def dxf_lines(pts):
+    body = ["0", "SECTION", "2", "HEADER", "9", "$INSUNITS", "70", "4", "0", "ENDSEC",
+            "0", "SECTION", "2", "ENTITIES"]
+    n = len(pts)
+    for i in range(n):
+        a, b = pts[i], pts[(i + 1) % n]
+        body += ["0", "LINE", "8", "0", "10", fmt(a[0]), "20", fmt(a[1]), "30", "0",
+                 "11", fmt(b[0]), "21", fmt(b[1]), "31", "0"]
+    body += ["0", "ENDSEC", "0", "EOF"]
+    return "\n".join(body) + "\n"
+
+
+if __name__ == "__main__":
+    main()
