@@ -140,7 +140,8 @@ def main():
     t += f'"runs.extend.summary.cycle_time_s" = {{ value = {rectangle_extend_time(w, h)!r}, abs = 0.002 }}\n'
     for s in ("four-arc", "pivot", "extend"):
         # a straight edge is ground exactly d_c deep; nothing is left, nothing gouged
-        t += f'"runs.{s}.summary.mean_h_eq_on_edges_mm" = {{ value = {DC}, abs = 0.002 }}\n'
+        # 1e-4 mm = 0.1 um, ten times tighter than the 1 um the removal engine must meet
+        t += f'"runs.{s}.summary.median_h_eq_on_edges_mm" = {{ value = {DC}, abs = 1e-4 }}\n'
         t += f'"runs.{s}.summary.max_undercut_mm" = {{ max = 0.001 }}\n'
         t += f'"runs.{s}.summary.max_overcut_mm" = {{ max = 1e-4 }}\n'
         t += f'"runs.{s}.summary.conservation_error_rel" = {{ max = 1e-6 }}\n'
@@ -150,9 +151,13 @@ def main():
 metric = "summary.tip_contact_length_mm"
 increasing = ["four-arc", "pivot"]
 
+# cycle time: the pivot keeps v_max around the corner; extend stops at each P
+# after 2 R_T tan(45 deg) = 150 mm of extra travel; four-arc holds v_trans =
+# 1800 mm/min over BC + CD = 2 r theta2 = 78.9 mm and decelerates to it: the
+# slowest, the price of zero depth on the bisector
 [[order]]
 metric = "summary.cycle_time_s"
-increasing = ["pivot", "four-arc", "extend"]
+increasing = ["pivot", "extend", "four-arc"]
 '''
     write("rectangle", t, {"rectangle.ngc": polygon_ngc("1000 x 600 mm rectangle", [(0, 0), (w, 0), (w, h), (0, h)])})
 
@@ -226,7 +231,7 @@ increasing = ["pivot", "four-arc", "extend"]
     t += f'"runs.four-arc.summary.cycle_time_s" = {{ value = {rest_to_rest_s(L) + 2 * rest_to_rest_s(LEAD)!r}, abs = 0.002 }}\n'
     # the stock ring between rc and rc + d_c, swept by a centre on radius rc + R_T
     heq = DC * (rc + DC / 2) / (rc + RT)
-    t += f'"runs.four-arc.summary.mean_h_eq_on_edges_mm" = {{ value = {heq!r}, abs = 0.001 }}\n'
+    t += f'"runs.four-arc.summary.median_h_eq_on_edges_mm" = {{ value = {heq!r}, abs = 1e-4 }}\n'
     t += f'"runs.four-arc.summary.max_a_e_mm" = {{ value = {DC}, abs = 0.002 }}\n'
     t += '"runs.four-arc.summary.max_undercut_mm" = { max = 0.001 }\n'
     circle = ["%", "(600 mm disc)", "G21 G90 G17", "G0 X300 Y0", "G3 X300 Y0 I-300 J0 F3600", "M2", "%"]

@@ -34,3 +34,9 @@ foreach(f ${scenario_files})
   add_test(NAME scenario.${name} COMMAND glassgrind check ${f})
   set_tests_properties(scenario.${name} PROPERTIES LABELS scenario)
 endforeach()
+
+# The app tests also run the glassgrind binary itself.
+if(TARGET test_app)
+  target_compile_definitions(test_app PRIVATE GLASSGRIND_BINARY="$<TARGET_FILE:glassgrind>")
+  add_dependencies(test_app glassgrind)
+endif()

@@ -308,20 +308,30 @@ json run_json(const sim::RunResult& r) {
     convex += c.convexity == planner::Convexity::convex ? 1 : 0;
     corners[std::to_string(c.id)] = corner_json(c, ck, cr, cs);
   }
+  // Cycle k runs from sample k−1 to sample k: it counts as cutting only if
+  // neither end lies in the lead-in or lead-out (the plunge removes a lens).
   double max_h = 0.0, max_ae = 0.0, max_over = 0.0, h_sum = 0.0;
-  std::size_t h_n = 0;
+  std::vector<double> edge_h;
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     const auto& m = r.metrics[i];
     max_over = std::max(max_over, m.overcut_mm);
-    if (!is_edge_phase(s.phase[i])) continue;
+    if (!is_edge_phase(s.phase[i]) || (i > 0 && !is_edge_phase(s.phase[i - 1]))) continue;
     max_h = std::max(max_h, m.h_eq_mm);
     max_ae = std::max(max_ae, m.a_e_mm);
-    if (s.move[i] >= 0 && r.path.moves[static_cast<std::size_t>(s.move[i])].role == planner::MoveRole::edge &&
-        m.h_eq_mm > 0) {
+    const auto move = static_cast<std::size_t>(s.move[i]);
+    if (r.path.moves[move].role == planner::MoveRole::edge && m.h_eq_mm > 0 &&
+        (i == 0 || s.move[i - 1] == s.move[i])) {
       h_sum += m.h_eq_mm;
-      ++h_n;
+      edge_h.push_back(m.h_eq_mm);
     }
   }
+  double median_h = 0.0;
+  if (!edge_h.empty()) {
+    auto mid = edge_h.begin() + static_cast<std::ptrdiff_t>(edge_h.size() / 2);
+    std::nth_element(edge_h.begin(), mid, edge_h.end());
+    median_h = *mid;
+  }
+  const std::size_t h_n = edge_h.size();
   auto count = [&](sim::Quantity q) {
     return std::count_if(k.violations.begin(), k.violations.end(),
                          [&](const sim::Violation& v) { return v.quantity == q && !v.finite_difference; });
@@ -346,6 +356,7 @@ json run_json(const sim::RunResult& r) {
         {"violations_jerk", count(sim::Quantity::jerk)},
         {"max_h_eq_mm", max_h},
         {"mean_h_eq_on_edges_mm", h_n ? h_sum / static_cast<double>(h_n) : 0.0},
+        {"median_h_eq_on_edges_mm", median_h},
         {"max_a_e_mm", max_ae},
         {"max_overcut_mm", max_over},
         {"tip_contact_length_mm", tip_contact},

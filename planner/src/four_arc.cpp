@@ -16,6 +16,8 @@ using geometry::pi;
 constexpr double min_phi_rad = geometry::deg_to_rad(0.5);
 /// Bisection steps for θ1 (each halves the bracket; 60 reach double precision).
 constexpr int bisection_steps = 60;
+/// Grid points scanned for the first root of the v_c1 fixed point.
+constexpr int root_scan_steps = 256;
 /// How often the fallback halves θ1 looking for positive radii.
 constexpr int max_fallback_halvings = 30;
 
@@ -88,8 +90,10 @@ std::optional<FourArcSolution> try_solve_four_arc(const FourArcInput& in) {
   bool ok = set_theta1(theta1_c2);
   if (ok && in.decelerate_for_v_trans && s.v_c1_mm_per_s < s.v_c2_mm_per_s) {
     // v_c1 binds: decelerate to v_trans = v_c1(θ1) itself. A larger θ1 makes r,
-    // and so v_c1, smaller (rule 2), so solve g(θ1) = θ1_for(v_c1(θ1)) − θ1 = 0
-    // by bisection between θ1_c2 (g > 0) and the largest valid θ1.
+    // and so v_c1, smaller (rule 2), so g(θ1) = θ1_for(v_c1(θ1)) − θ1 is not
+    // monotonic: g(θ1_c2) > 0, and near the edge of validity (r → 0) g > 0
+    // again. Take the smallest root: scan for the first sign change between
+    // θ1_c2 and the largest valid θ1, then bisect.
     double lo = theta1_c2, hi = room;
     for (int k = 0; k < bisection_steps; ++k) {  // the edge of validity
       const double mid = 0.5 * (lo + hi);
@@ -100,19 +104,26 @@ std::optional<FourArcSolution> try_solve_four_arc(const FourArcInput& in) {
       set_theta1(t1);
       return theta1_for(s.v_c1_mm_per_s) - t1;
     };
-    if (g(valid_hi) <= 0.0) {
-      lo = theta1_c2;
-      hi = valid_hi;
-      for (int k = 0; k < bisection_steps; ++k) {
-        const double mid = 0.5 * (lo + hi);
-        (g(mid) > 0.0 ? lo : hi) = mid;
+    double left = theta1_c2, right = -1.0;
+    for (int k = 1; k <= root_scan_steps; ++k) {
+      const double t1 = theta1_c2 + (valid_hi - theta1_c2) * k / root_scan_steps;
+      if (g(t1) <= 0.0) {
+        right = t1;
+        break;
       }
-      set_theta1(hi);  // g(hi) <= 0: AB is long enough for the slightly lower speed
+      left = t1;
+    }
+    if (right > 0.0) {
+      for (int k = 0; k < bisection_steps; ++k) {
+        const double mid = 0.5 * (left + right);
+        (g(mid) > 0.0 ? left : right) = mid;
+      }
+      set_theta1(right);  // g(right) <= 0: AB is long enough for the slightly lower speed
       s.iterations = bisection_steps;
       s.note = fmt::format("v_c1 < v_c2 = {:.1f} mm/min: deceleration planned for v_trans = v_c1",
                            geometry::mm_per_s_to_mm_per_min(s.v_c2_mm_per_s));
     } else {
-      ok = false;  // even the largest valid θ1 cannot decelerate to its own v_c1
+      ok = false;  // no θ1 decelerates to its own v_c1 with valid arcs
     }
   }
   if (!ok) {
