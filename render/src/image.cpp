@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <glassgrind/geometry/error.hpp>
+#include <glassgrind/render/image.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <array>
+#include <fstream>
+#include <string>
+#include <system_error>
+#include <unistd.h>
+
+namespace glassgrind::render {
+namespace {
+
+constexpr std::array<Rgb, 7> series_cycle{palette::blue,         palette::vermillion,
+                                          palette::bluish_green, palette::orange,
+                                          palette::reddish_purple, palette::sky_blue,
+                                          palette::black};
+constexpr std::array<Rgb, 7> corner_cycle{palette::vermillion, palette::bluish_green,
+                                          palette::reddish_purple, palette::orange,
+                                          palette::sky_blue,     palette::black,
+                                          palette::yellow};
+
+// The returned Mat may be a per-thread buffer reused by the next call.
+cv::Mat bgr_of(const Image& image) {
+  const cv::Mat rgb(image.height_px, image.width_px, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.rgb.data()));
+  thread_local cv::Mat bgr;
+  if (bgr.u != nullptr && bgr.u->refcount > 1) bgr = cv::Mat();  // still shared: do not overwrite
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+Image image_of_bgr(const cv::Mat& bgr) {
+  Image img;
+  img.width_px = bgr.cols;
+  img.height_px = bgr.rows;
+  img.rgb.resize(static_cast<std::size_t>(bgr.cols) * static_cast<std::size_t>(bgr.rows) * 3);
+  cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, img.rgb.data());
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  return img;
+}
+
+void check(const Image& image, const char* what) {
+  if (image.empty() ||
+      image.rgb.size() != static_cast<std::size_t>(image.width_px) * static_cast<std::size_t>(image.height_px) * 3)
+    throw Error(std::string(what) + ": empty or inconsistent image");
+}
+
+}  // namespace
+
+Rgb series_color(std::size_t i) { return series_cycle[i % series_cycle.size()]; }
+
+Rgb corner_color(int corner_id) {
+  const int n = static_cast<int>(corner_cycle.size());
+  const int i = ((corner_id - 1) % n + n) % n;
+  return corner_cycle[static_cast<std::size_t>(i)];
+}
+
+std::vector<std::uint8_t> encode_png(const Image& image) {
+  check(image, "encode_png");
+  std::vector<std::uint8_t> bytes;
+  const std::vector<int> params{cv::IMWRITE_PNG_COMPRESSION, png_compression_level,
+                                cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT};
+  if (!cv::imencode(".png", bgr_of(image), bytes, params)) throw Error("encode_png: PNG encoding failed");
+  return bytes;
+}
+
+void write_png(const Image& image, const std::filesystem::path& file) {
+  const std::vector<std::uint8_t> bytes = encode_png(image);
+  std::filesystem::path tmp = file;
+  std::string tmp_name(".");  // built piecewise: GCC 12 warns falsely on chained +
+  tmp_name += file.filename().string();
+  tmp_name += ".tmp";
+  tmp_name += std::to_string(::getpid());
+  tmp.replace_filename(tmp_name);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("cannot write " + tmp.string());
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw Error("cannot write " + tmp.string());
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw Error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
+  }
+}
+
+Image read_png(const std::filesystem::path& file) {
+  const cv::Mat bgr = cv::imread(file.string(), cv::IMREAD_COLOR);
+  if (bgr.empty()) throw Error("cannot read image " + file.string());
+  return image_of_bgr(bgr);
+}
+
+Image resize_to_width(const Image& image, int width_px) {
+  check(image, "resize_to_width");
+  if (width_px < 1) throw Error("resize_to_width: width must be at least 1 px");
+  const int height_px = std::max(1, static_cast<int>(std::lround(static_cast<double>(image.height_px) *
+                                                                width_px / image.width_px)));
+  cv::Mat out;
+  cv::resize(bgr_of(image), out, cv::Size(width_px, height_px), 0, 0,
+             width_px < image.width_px ? cv::INTER_AREA : cv::INTER_LINEAR);
+  return image_of_bgr(out);
+}
+
+}  // namespace glassgrind::render

@@ -1,0 +1,165 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// corner-NN.png: the paper's Fig 10 with the removal metrics beside it.
+#include "pages_common.hpp"
+
+#include <glassgrind/geometry/vec.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+
+namespace glassgrind::render {
+
+using namespace detail;
+using geometry::Vec2;
+
+namespace {
+
+/// Time shown before A and after E, as a fraction of the transition time.
+constexpr double window_margin_fraction = 0.15;
+constexpr double min_window_margin_s = 0.05;
+/// The distance and clearance panels are scaled to their values from A to E
+/// (plus this fraction of that span on each side); the approach and leave
+/// segments, which move off by tens of mm, leave the panel at the top.
+constexpr double focus_padding_fraction = 0.3;
+
+/// Range of v over [i0, i1] together with extra values, padded.
+std::pair<double, double> focus_range(const std::vector<double>& v, std::size_t i0, std::size_t i1,
+                                      std::initializer_list<double> extra) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = i0; i <= i1 && i < v.size(); ++i)
+    if (std::isfinite(v[i])) lo = std::min(lo, v[i]), hi = std::max(hi, v[i]);
+  for (double x : extra)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (!(hi >= lo)) return {nan, nan};
+  const double span = std::max(hi - lo, 1e-6 * std::max(1.0, std::abs(hi)));
+  return {lo - focus_padding_fraction * span, hi + focus_padding_fraction * span};
+}
+constexpr double um_per_mm = 1000.0;
+/// Clearances above this (mm) are plotted in mm rather than µm.
+constexpr double mm_clearance_threshold = 2.0;
+
+}  // namespace
+
+Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, const ReportOptions& options) {
+  options.validate();
+  Page page(page_width, corner_page_height, options.pixel_scale);
+  const bool exists = corner_index < run.path.corners.size();
+  const int id = exists ? run.path.corners[corner_index].id : static_cast<int>(corner_index) + 1;
+  page.set_title("Corner " + std::to_string(id) + ": wheel-centre distance to the corner tip (paper Fig 10)",
+                 run_subtitle(run, options));
+  const Rect area = page.content_area();
+  const double info_h = 30.0;
+  const Rect grid{area.x, area.y + info_h, area.width, area.height - info_h};
+  Axes& dist = page.add_axes(Page::grid_cell(grid, 2, 2, 0, 0, 2, 1, panel_gap));
+  Axes& depth = page.add_axes(Page::grid_cell(grid, 2, 2, 0, 1, 1, 1, panel_gap));
+  Axes& clear = page.add_axes(Page::grid_cell(grid, 2, 2, 1, 1, 1, 1, panel_gap));
+  dist.set_title("|c − Q|: wheel centre to corner point Q");
+  dist.set_x_label("time (s)");
+  dist.set_y_label("|c − Q| (mm)");
+  depth.set_title("Grinding depth: h_{eq} and a_{e}");
+  depth.set_x_label("time (s)");
+  depth.set_y_label("depth (mm)");
+  clear.set_title("Tip clearance |c − Q| − R_{T}, overcut");
+  clear.set_x_label("time (s)");
+  clear.set_y_label("clearance, overcut (µm)");
+  depth.set_legend(LegendPlacement::above);
+  clear.set_legend(LegendPlacement::below);
+
+  if (!exists) {
+    page.add_text({area.x, area.y, area.width, info_h}, "no such corner", TextOptions{12.0, palette::dark_grey});
+    return page.render();
+  }
+  const planner::CornerRecord& c = run.path.corners[corner_index];
+  const double rt = run.path.params.wheel.radius_mm;
+  const double dc = run.path.params.process.depth_mm;
+  const double d = c.d_mm > 0 ? c.d_mm : (c.phi_rad > 0 ? dc / std::sin(c.phi_rad) : nan);
+  std::string info = strategy_name(c.strategy) + "   φ " + fixed(geometry::rad_to_deg(c.phi_rad), 2) + "°";
+  if (c.strategy == planner::Strategy::four_arc && c.big_r_mm > 0)
+    info += "   θ_{1} " + fixed(geometry::rad_to_deg(c.theta1_rad), 3) + "°   θ_{2} " +
+            fixed(geometry::rad_to_deg(c.theta2_rad), 3) + "°   R " + fixed(c.big_r_mm, 3) + " mm   r " +
+            fixed(c.small_r_mm, 3) + " mm";
+  info += "   d " + fixed(d, 4) + " mm";
+  if (c.strategy == planner::Strategy::extend)
+    info += "   exact stop at P (= C)";
+  else
+    info += "   v_{trans} " + fixed(geometry::mm_per_s_to_mm_per_min(c.v_trans_mm_per_s), 0) + " mm/min";
+  if (c.fallback) info += "   (fallback: " + c.note + ")";
+  page.add_text({area.x, area.y, area.width, info_h}, info, TextOptions{12.5, palette::text});
+
+  const auto first = first_sample_of_moves(run);
+  const CornerTiming tm = corner_timing(run, corner_index, first);
+  if (!tm.valid) return page.render();
+  const auto& smp = run.samples;
+  const double dur = tm.t_e - tm.t_a;
+  const double margin = std::max(min_window_margin_s, window_margin_fraction * dur);
+  const auto [i0, i1] = sample_range(smp, tm.t_a - margin, tm.t_e + margin);
+  const std::vector<double> t = slice(smp.t_s, i0, i1);
+  std::vector<double> dq;
+  dq.reserve(t.size());
+  for (std::size_t i = i0; i < i1; ++i) dq.push_back((Vec2(smp.x_mm[i], smp.y_mm[i]) - c.q).norm());
+
+  const Rgb col = corner_color(c.id);
+  for (Axes* ax : {&dist, &depth, &clear}) {
+    ax->add_band({tm.t_a, tm.t_e, "", col, 0.10});
+    ax->set_x_limits(t.empty() ? 0.0 : t.front(), t.empty() ? 1.0 : t.back());
+  }
+  const std::size_t ja = tm.i_a - i0, je = tm.i_e - i0;  // A and E within the window
+  {
+    const auto [lo, hi] = focus_range(dq, ja, je, {rt, rt + d});
+    dist.set_y_limits(lo, hi);
+  }
+  Series& ds = dist.plot(t, dq, "|c − Q|", palette::blue);
+  ds.line_width = 2.0;
+  dist.add_hline({rt, "R_{T}: wheel edge on Q", palette::dark_grey, LineStyle::dashed});
+  if (std::isfinite(d)) dist.add_hline({rt + d, "R_{T} + d: raw tip", palette::dark_grey, LineStyle::dotted});
+  for (std::size_t k = 0; k < tm.names.size(); ++k) {
+    const std::size_t i = tm.samples[k];
+    if (tm.names[k].empty() || i >= smp.size()) continue;
+    const double di = (Vec2(smp.x_mm[i], smp.y_mm[i]) - c.q).norm();
+    dist.add_point({smp.t_s[i], di, tm.names[k], palette::text, MarkerShape::circle, 7.0});
+    for (Axes* ax : {&depth, &clear})
+      ax->add_vline({smp.t_s[i], tm.names[k], palette::mid_grey, LineStyle::dotted, 1.0});
+  }
+  dist.add_note("shaded: transition A–E, " + fixed(dur, 3) + " s");
+
+  if (!run.metrics.empty()) {
+    Series& h = depth.plot(t, metric(run, i0, i1, [](const removal::CycleMetrics& m) { return m.h_eq_mm; }),
+                           "h_{eq}", palette::blue);
+    h.line_width = 2.0;
+    depth.plot(t, metric(run, i0, i1, [](const removal::CycleMetrics& m) { return m.a_e_mm; }), "a_{e}",
+               palette::vermillion, LineStyle::solid);
+    depth.add_hline({dc, "d_{c} (nominal)", palette::dark_grey, LineStyle::dashed});
+    auto clearance = metric(run, i0, i1, [](const removal::CycleMetrics& m) { return m.tip_clearance_mm; });
+    // µm unless the clearance reaches millimetres (extend corners).
+    double clear_max = 0.0;
+    for (std::size_t i = ja; i <= je && i < clearance.size(); ++i)
+      if (std::isfinite(clearance[i])) clear_max = std::max(clearance[i], clear_max);
+    const bool in_um = clear_max < mm_clearance_threshold;
+    const double k = in_um ? um_per_mm : 1.0;
+    const std::string unit = in_um ? "µm" : "mm";
+    clear.set_y_label("clearance, overcut (" + unit + ")");
+    clearance = scaled(std::move(clearance), k);
+    auto overcut = scaled(metric(run, i0, i1, [](const removal::CycleMetrics& m) { return m.overcut_mm; }), k);
+    double over_max = 0.0;
+    for (std::size_t i = ja; i <= je && i < overcut.size(); ++i)
+      if (std::isfinite(overcut[i])) over_max = std::max(over_max, overcut[i]);
+    const auto [lo, hi] = focus_range(clearance, ja, je, {0.0, over_max});
+    clear.set_y_limits(lo, hi);
+    Series& cs = clear.plot(t, std::move(clearance), "clearance", palette::bluish_green);
+    cs.line_width = 2.0;
+    clear.plot(t, std::move(overcut), "overcut", palette::vermillion);
+    clear.add_hline({0.0, "wheel on the tip", palette::dark_grey, LineStyle::dashed});
+    // Minimum clearance over the transition itself.
+    double min_c = std::numeric_limits<double>::infinity(), t_min = nan;
+    for (std::size_t i = tm.i_a; i <= tm.i_e && i < run.metrics.size(); ++i)
+      if (std::isfinite(run.metrics[i].tip_clearance_mm) && run.metrics[i].tip_clearance_mm < min_c)
+        min_c = run.metrics[i].tip_clearance_mm, t_min = smp.t_s[i];
+    if (std::isfinite(min_c))
+      clear.add_note("min clearance A–E: " + fixed(min_c * um_per_mm, 2) + " µm at t = " + fixed(t_min, 3) + " s");
+  }
+  return page.render();
+}
+
+}  // namespace glassgrind::render
