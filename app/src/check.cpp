@@ -139,8 +139,10 @@ void update_expectations(const Scenario& sc, const std::vector<double>& measured
     const int ln = e.where.line - 1;
     if (ln < 0 || ln >= static_cast<int>(lines.size())) continue;
     std::string& line = lines[static_cast<std::size_t>(ln)];
-    const std::string repl = fmt::format("$1{}", measured[i]);
-    const std::string next = std::regex_replace(line, value_re, repl, std::regex_constants::format_first_only);
+    std::smatch m;
+    if (!std::regex_search(line, m, value_re)) continue;
+    // spliced by hand: "$1" followed by digits would read as a group number
+    const std::string next = m.prefix().str() + m[1].str() + fmt::format("{}", measured[i]) + m.suffix().str();
     if (next != line) {
       line = next;
       changed = true;

@@ -22,7 +22,10 @@ std::string errno_text() { return std::strerror(errno); }
 
 void write_file_atomic(const fs::path& path, std::string_view content) {
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  fs::path tmp_name = dir;
+  tmp_name /= path.filename();
+  tmp_name += ".tmp-XXXXXX";
+  std::string tmpl = tmp_name.string();
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) throw Error(fmt::format("cannot create a temporary file in {}: {}", dir.string(), errno_text()));
   const char* p = content.data();

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace glassgrind::app {
 
@@ -66,6 +67,21 @@ ScenarioResult run_scenario(const Scenario& sc, const Progress& progress) {
       ro.progress = [&, base, span](double f) { progress(base + span * f, name); };
     }
     const planner::ToolPath path = planner::plan(part.contour, params);
+    // moves shorter than one interpolation cycle are stepped over: say so
+    std::size_t short_moves = 0;
+    double shortest_s = std::numeric_limits<double>::infinity();
+    for (const auto& m : path.moves) {
+      const double t = m.profile.duration_s();
+      if (t < params.machine.period_s) {
+        ++short_moves;
+        shortest_s = std::min(shortest_s, t);
+      }
+    }
+    if (short_moves > 0)
+      out.notes.push_back(fmt::format(
+          "{}: {} of {} moves take less than one interpolation period T_s = {} s (shortest {:.4f} s): the "
+          "interpolator steps over them, so the sampled kinematics and removal miss their detail",
+          name, short_moves, path.moves.size(), params.machine.period_s, shortest_s));
     out.runs.push_back({name, sim::run(path, ro)});
   }
   if (progress) progress(1.0, "done");

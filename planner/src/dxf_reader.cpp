@@ -304,7 +304,21 @@ void check_entity(const RawEntity& e, const std::string& file) {
           fail(fmt::format("damaged entity: group {} before its group {}", f, x_code), g.line);
     }
   };
+  // dxflib sizes its arrays from a count group and resets its index there:
+  // each count must be given once, before the items it counts
+  auto count_before = [&](int count_code, std::initializer_list<int> items) {
+    int seen = 0;
+    for (const Group& g : main) {
+      if (g.code == count_code && ++seen > 1)
+        fail(fmt::format("damaged entity: group {} given twice", count_code), g.line);
+      for (int item : items)
+        if (g.code == item && seen == 0)
+          fail(fmt::format("damaged entity: group {} before the count (group {})", item, count_code),
+               g.line);
+    }
+  };
   if (e.type == "LWPOLYLINE") {
+    count_before(90, {10, 20, 30, 42});
     const long n = count_of(10);
     const auto d = declared(90);
     if (!d || *d != n)
@@ -315,6 +329,10 @@ void check_entity(const RawEntity& e, const std::string& file) {
     if (n < 2) fail("a polyline needs at least 2 vertices", e.line);
     check_order(10, {20, 30, 40, 41, 42, 91});
   } else if (e.type == "SPLINE") {
+    count_before(71, {});
+    count_before(72, {40});
+    count_before(73, {10, 20, 30, 41});
+    count_before(74, {11, 21, 31});
     const long nk = count_of(40), nc = count_of(10), nf = count_of(11), nw = count_of(41);
     const auto dk = declared(72), dc = declared(73), df = declared(74);
     if (dk.value_or(0) != nk || dc.value_or(0) != nc || df.value_or(0) != nf)
@@ -506,6 +524,7 @@ struct Builder {
   std::vector<Piece> pieces;
   std::size_t zero_length = 0;
   std::size_t fitted_curves = 0, fitted_segments = 0;
+  long evaluations = 0;  ///< curve points evaluated by the fits so far
 
   [[noreturn]] void fail(std::size_t entity, const std::string& msg) const {
     const RawEntity& e = *kept[entity];
@@ -637,6 +656,8 @@ struct Builder {
       }
       case K::spline: {
         const int p = d.degree;
+        if (p < 1 || p > max_spline_degree)
+          fail(k, fmt::format("unsupported spline degree {} (group 71)", p));
         const std::size_t nc = d.controls.size();
         if (nc == 0)
           fail(k, "a SPLINE given by fit points only is not supported: export it with control "
@@ -664,7 +685,24 @@ struct Builder {
     }
   }
 
-  void fit(std::size_t k, const geometry::ParametricCurve& curve, const std::vector<double>& breaks) {
+  /// Counts one curve evaluation against options.max_curve_evaluations.
+  void spend() {
+    if (++evaluations > options.max_curve_evaluations)
+      throw Error(fmt::format("fitting the curve with arcs to {} mm needs more than {} curve "
+                              "evaluations (the drawing's curves are too large or too wild for "
+                              "the tolerance): loosen the curve tolerance or simplify the curve",
+                              options.curve_tolerance_mm, options.max_curve_evaluations));
+  }
+
+  void fit(std::size_t k, const geometry::ParametricCurve& raw, const std::vector<double>& breaks) {
+    const geometry::ParametricCurve curve{[&](double t) {
+                                            spend();
+                                            return raw.point(t);
+                                          },
+                                          [&](double t) {
+                                            spend();
+                                            return raw.derivative(t);
+                                          }};
     std::vector<Segment> segs;
     try {
       segs = geometry::fit_biarcs(curve, options.curve_tolerance_mm, breaks);
@@ -763,6 +801,9 @@ void DxfOptions::validate() const {
     throw Error(fmt::format("contour_index = {} is out of range: -1 (the largest loop) or an "
                             "index from 0",
                             contour_index));
+  if (max_curve_evaluations < 1)
+    throw Error(fmt::format("max_curve_evaluations = {} is out of range: it must be at least 1",
+                            max_curve_evaluations));
 }
 
 DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOptions& options) {
@@ -795,6 +836,15 @@ DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOption
     if (*sc.insunits != 4)
       out.notes.push_back(fmt::format("drawing units: {} ($INSUNITS = {}), converted to mm (x {})",
                                       it->second.second, *sc.insunits, unit));
+    // mixed units: $MEASUREMENT (0 imperial, 1 metric) disagrees with $INSUNITS
+    const bool imperial_units = *sc.insunits == 1 || *sc.insunits == 2 || *sc.insunits == 8 ||
+                                *sc.insunits == 9 || *sc.insunits == 10;
+    if (sc.measurement && (*sc.measurement == 0 || *sc.measurement == 1) &&
+        (*sc.measurement == 0) != imperial_units)
+      out.notes.push_back(fmt::format("mixed units: $MEASUREMENT = {} says {} but $INSUNITS = {} "
+                                      "says {}; the coordinates are read in {} ($INSUNITS)",
+                                      *sc.measurement, *sc.measurement == 0 ? "imperial" : "metric",
+                                      *sc.insunits, it->second.second, it->second.second));
   }
   out.mm_per_unit = unit;
 

@@ -37,6 +37,10 @@ constexpr std::size_t max_quoted_chars = 16;
 constexpr std::size_t max_listed_lines = 10;
 /// A G code's number times ten must be this close to an integer (G5.1 → 51).
 constexpr double gcode_number_tolerance = 1e-6;
+/// Largest G code (× 10) and M code that can be supported: larger ones are
+/// refused before they are converted to int.
+constexpr double max_g_code10 = 9999.0;
+constexpr double max_m_code = 999.0;
 
 enum class ReadMode { contour, path };
 
@@ -334,7 +338,8 @@ class Reader {
       if (w.letter == 'G') {
         const double scaled = w.value * 10.0;
         const double rounded = std::round(scaled);
-        if (std::abs(scaled - rounded) > gcode_number_tolerance || rounded < 0)
+        if (std::abs(scaled - rounded) > gcode_number_tolerance || rounded < 0 ||
+            rounded > max_g_code10)
           fail(fmt::format("unsupported G code '{}'", lex.quote(w.column)), w.column);
         const int code10 = static_cast<int>(rounded);
         const auto group = group_of(code10);
@@ -371,7 +376,7 @@ class Reader {
     if (word('N')) note_once("N", "N words (line numbers) ignored");
     for (const Word& w : words) {
       if (w.letter != 'M') continue;
-      if (w.value != std::floor(w.value))
+      if (w.value != std::floor(w.value) || w.value < 0 || w.value > max_m_code)
         fail(fmt::format("unsupported M code '{}'", lex.quote(w.column)), w.column);
       const int m = static_cast<int>(w.value);
       if (m == 98 || m == 99) fail(fmt::format("M{}: subprograms are not supported", m), w.column);
@@ -637,10 +642,27 @@ class Reader {
     pos_ = e;
   }
 
+  /// Counts one curve evaluation against options_.max_curve_evaluations.
+  void spend() {
+    if (++evaluations_ > options_.max_curve_evaluations)
+      throw Error(fmt::format("fitting the spline with arcs to {} mm needs more than {} curve "
+                              "evaluations (the program's splines are too large or too wild for "
+                              "the tolerance): loosen the curve tolerance or split the spline",
+                              options_.curve_tolerance_mm, options_.max_curve_evaluations));
+  }
+
   void push_curve(const geometry::CubicBezier& bez, int column) {
+    const geometry::ParametricCurve curve{[&](double u) {
+                                            spend();
+                                            return bez.point_at(u);
+                                          },
+                                          [&](double u) {
+                                            spend();
+                                            return bez.derivative_at(u);
+                                          }};
     std::vector<Segment> fit;
     try {
-      fit = geometry::fit_biarcs(bez, options_.curve_tolerance_mm);
+      fit = geometry::fit_biarcs(curve, options_.curve_tolerance_mm);
     } catch (const Error& err) {
       fail(err.message(), column);
     }
@@ -741,6 +763,7 @@ class Reader {
   std::size_t zero_moves_ = 0;
   std::vector<int> zero_move_lines_;
   std::size_t spline_blocks_ = 0, spline_arcs_ = 0;
+  long evaluations_ = 0;  ///< curve points evaluated by the spline fits so far
   int first_spline_line_ = 0, last_spline_line_ = 0;
 };
 
@@ -755,6 +778,9 @@ void GcodeReadOptions::validate() const {
   if (!std::isfinite(curve_tolerance_mm) || curve_tolerance_mm < geometry::min_biarc_tolerance_mm)
     throw Error(fmt::format("curve_tolerance_mm = {} is out of range: it must be at least {} mm",
                             curve_tolerance_mm, geometry::min_biarc_tolerance_mm));
+  if (max_curve_evaluations < 1)
+    throw Error(fmt::format("max_curve_evaluations = {} is out of range: it must be at least 1",
+                            max_curve_evaluations));
 }
 
 GcodeProgram read_gcode(std::string_view text, std::string filename,

@@ -37,7 +37,7 @@ CornerRemoval corner_removal(const planner::ToolPath& path, const planner::Corne
   r.corner = c.id - 1;
   r.min_tip_clearance_mm = std::numeric_limits<double>::infinity();
   const double rt = path.params.wheel.radius_mm;
-  int first = -1, last = -1;
+  int first = -1;
   double best_c = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < s.size(); ++k) {
     const Vec2 p(s.x_mm[k], s.y_mm[k]);
@@ -47,7 +47,6 @@ CornerRemoval corner_removal(const planner::ToolPath& path, const planner::Corne
       r.tip_contact_length_mm += s.s_mm[k] - s.s_mm[k - 1];
     if (s.move[k] < c.first_move || s.move[k] > c.last_move) continue;
     if (first < 0) first = static_cast<int>(k);
-    last = static_cast<int>(k);
     r.max_h_eq_mm = std::max(r.max_h_eq_mm, m[k].h_eq_mm);
     r.max_a_e_mm = std::max(r.max_a_e_mm, m[k].a_e_mm);
     r.min_tip_clearance_mm = std::min(r.min_tip_clearance_mm, clearance);

@@ -78,7 +78,7 @@ TEST_CASE("scenario errors name the key and its place", "[app][scenario]") {
     const char* message;
   };
   const std::vector<Case> cases = {
-      {"unknown key", minimal + "[planner]\nstrategy = \"pivot\"\nfoo = 1\n", "scenario.toml:15:1: unknown key 'planner.foo'"},
+      {"unknown key", minimal + "[planner]\nstrategy = \"pivot\"\nfoo = 1\n", "scenario.toml:14:1: unknown key 'planner.foo'"},
       {"unknown section", minimal + "[wheels]\n", "unknown key 'wheels'"},
       {"missing section", "[part]\nprogram = \"p.ngc\"\n", "missing section [wheel]"},
       {"wrong type", R"([part]
@@ -102,7 +102,7 @@ accel_x_mm_per_s2 = 0
 )", "scenario.toml:8:21: machine.accel_x_mm_per_s2 = 0 is out of range: must be > 0"},
       {"period too long", minimal + "period_s = 5\n", "machine.period_s = 5 is out of range"},
       {"bad strategy", minimal + "[planner]\nstrategy = \"round\"\n", "unknown strategy 'round'"},
-      {"syntax", minimal + "[planner\n", "scenario.toml:15:"},
+      {"syntax", minimal + "[planner\n", "scenario.toml:12:"},
       {"value without tolerance", minimal + "[expect]\n\"x\" = { value = 1 }\n", "needs a tolerance"},
       {"order names an unlisted strategy", minimal + "[[order]]\nmetric = \"m\"\nincreasing = [\"pivot\", \"extend\"]\n",
        "which planner.strategies does not list"},

@@ -35,6 +35,10 @@ inline constexpr std::uintmax_t max_dxf_file_bytes = 256u * 1024u * 1024u;
 inline constexpr long max_dxf_entity_points = 10'000'000;
 /// Largest magnitude of a coordinate after conversion to mm.
 inline constexpr double max_dxf_coordinate_mm = 1e9;
+/// Default budget of curve points that fitting the SPLINEs and ELLIPSEs of one
+/// drawing may evaluate (a circle of 3 m radius takes about 12 000 at 1 µm):
+/// it bounds the time a huge or wild curve can take.
+inline constexpr long dxf_curve_evaluation_budget = 1'000'000;
 
 /// DXF reader options.
 struct DxfOptions {
@@ -45,9 +49,14 @@ struct DxfOptions {
   int contour_index = -1;
   /// Largest distance between a SPLINE or ELLIPSE and its fitted arcs (mm).
   double curve_tolerance_mm = geometry::biarc_tolerance_mm;
+  /// Largest number of curve points all SPLINE/ELLIPSE fits of the drawing
+  /// together may evaluate; a drawing that needs more is an Error naming the
+  /// entity (loosen curve_tolerance_mm or simplify the curve).
+  long max_curve_evaluations = dxf_curve_evaluation_budget;
   /// Throws Error naming the option if a tolerance is out of range (chain
   /// tolerance in [min_dxf_chain_tolerance_mm, max_dxf_chain_tolerance_mm], curve
-  /// tolerance at least geometry::min_biarc_tolerance_mm), or contour_index < -1.
+  /// tolerance at least geometry::min_biarc_tolerance_mm), contour_index < -1 or
+  /// max_curve_evaluations < 1.
   void validate() const;
 };
 

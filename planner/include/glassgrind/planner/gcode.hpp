@@ -41,13 +41,20 @@ inline constexpr std::size_t max_gcode_number_chars = 40;
 inline constexpr std::uintmax_t max_gcode_file_bytes = 256u * 1024u * 1024u;
 /// Millimetres per inch (G20).
 inline constexpr double mm_per_inch = 25.4;
+/// Default budget of curve points that fitting the G5/G5.1 splines of one
+/// program may evaluate: it bounds the time a huge or wild spline can take.
+inline constexpr long gcode_curve_evaluation_budget = 1'000'000;
 
 /// Reader options.
 struct GcodeReadOptions {
   /// Largest distance between a G5/G5.1 spline and the arcs fitted to it (mm).
   double curve_tolerance_mm = geometry::biarc_tolerance_mm;
+  /// Largest number of curve points all G5/G5.1 fits of the program together
+  /// may evaluate; a program that needs more is an Error at the block that ran
+  /// out (loosen curve_tolerance_mm or split the spline).
+  long max_curve_evaluations = gcode_curve_evaluation_budget;
   /// Throws Error naming the option if the tolerance is not finite or below
-  /// geometry::min_biarc_tolerance_mm.
+  /// geometry::min_biarc_tolerance_mm, or max_curve_evaluations < 1.
   void validate() const;
 };
 

@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Replays what the fuzzers found (tests/fuzz/regressions/<target>/) and the
+// seed corpus (tests/fuzz/corpus/<target>/) through the readers and the
+// planner, as fuzz_gcode and fuzz_dxf do: every input must be read (and
+// planned) or refused with glassgrind::Error; any other exception, a crash or
+// a hang is a regression.
+#include <glassgrind/planner/dxf.hpp>
+#include <glassgrind/planner/gcode.hpp>
+#include <glassgrind/planner/plan.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace glassgrind;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path fuzz_dir = fs::path(GLASSGRIND_SOURCE_DIR) / "tests" / "fuzz";
+
+/// The fuzz targets' curve-fit budget (tests/fuzz/fuzz_*.cpp).
+constexpr long fuzz_curve_evaluations = 100'000;
+/// One input may take at most this long (s): the fuzzers stop at 5 s under
+/// the sanitizers; this leaves room for a loaded CI machine.
+constexpr double max_seconds_per_input = 30.0;
+
+std::vector<fs::path> files_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().filename().string().front() != '.') out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// What fuzz_gcode does, with glassgrind::Error swallowed.
+void feed_gcode(const std::string& text) {
+  planner::GcodeReadOptions options;
+  options.max_curve_evaluations = fuzz_curve_evaluations;
+  try {
+    const auto prog = planner::read_gcode(text, "fuzz.ngc", options);
+    try {
+      (void)planner::plan(prog.contour, planner::PlanParams{});
+    } catch (const Error&) {
+    }
+  } catch (const Error&) {
+  }
+  try {
+    (void)planner::read_gcode_path(text, "fuzz.ngc", options);
+  } catch (const Error&) {
+  }
+}
+
+/// What fuzz_dxf does, with glassgrind::Error swallowed.
+void feed_dxf(const std::string& text) {
+  planner::DxfOptions options;
+  options.max_curve_evaluations = fuzz_curve_evaluations;
+  try {
+    const auto dxf = planner::read_dxf(text, "fuzz.dxf", options);
+    try {
+      (void)planner::plan(dxf.contour, planner::PlanParams{});
+    } catch (const Error&) {
+    }
+  } catch (const Error&) {
+  }
+}
+
+template <class Feed>
+void replay(const std::string& target, Feed feed) {
+  const auto corpus = files_in(fuzz_dir / "corpus" / target);
+  const auto regressions = files_in(fuzz_dir / "regressions" / target);
+  // an empty folder must not pass: the seed corpus is always there
+  REQUIRE(corpus.size() >= 5);
+  std::vector<fs::path> all = regressions;
+  all.insert(all.end(), corpus.begin(), corpus.end());
+  for (const fs::path& f : all) {
+    INFO(f.string());
+    const std::string text = slurp(f);
+    const auto t0 = std::chrono::steady_clock::now();
+    REQUIRE_NOTHROW(feed(text));
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    CHECK(s < max_seconds_per_input);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("every G-code fuzz regression and seed is read and planned or refused with an Error",
+          "[planner][fuzz]") {
+  replay("gcode", feed_gcode);
+}
+
+TEST_CASE("every DXF fuzz regression and seed is read and planned or refused with an Error",
+          "[planner][fuzz]") {
+  replay("dxf", feed_dxf);
+}
+
+TEST_CASE("a huge spline runs out of the curve-fit budget with an Error, not a hang",
+          "[planner][fuzz]") {
+  SECTION("G5 in G-code") {
+    // a cubic 2e8 mm across: bounded by the budget, refused at its block
+    const std::string text =
+        "G0 X0 Y0\nG1 X100000000\nG5 I100000000 J0 P100000000 Q0 X100000000 Y200000000\n"
+        "G1 X0 Y0\nM2\n";
+    planner::GcodeReadOptions o;
+    o.max_curve_evaluations = 20'000;
+    REQUIRE_THROWS_WITH(planner::read_gcode(text, "big.ngc", o),
+                        Catch::Contains("big.ngc:3:1:") && Catch::Contains("curve evaluations"));
+  }
+  SECTION("a circle-sized ELLIPSE in DXF") {
+    const std::string text =
+        "0\nSECTION\n2\nENTITIES\n0\nELLIPSE\n8\n0\n10\n50\n20\n20\n30\n0\n11\n307179586\n21\n0\n"
+        "31\n0\n40\n1\n41\n0\n42\n6.283185307179586\n0\nENDSEC\n0\nEOF\n";
+    planner::DxfOptions o;
+    o.max_curve_evaluations = 20'000;
+    REQUIRE_THROWS_WITH(planner::read_dxf(text, "big.dxf", o),
+                        Catch::Contains("ELLIPSE") && Catch::Contains("curve evaluations"));
+  }
+  SECTION("the budget is validated") {
+    planner::GcodeReadOptions g;
+    g.max_curve_evaluations = 0;
+    REQUIRE_THROWS_WITH(g.validate(), Catch::Contains("max_curve_evaluations"));
+    planner::DxfOptions d;
+    d.max_curve_evaluations = -1;
+    REQUIRE_THROWS_WITH(d.validate(), Catch::Contains("max_curve_evaluations"));
+  }
+}
+
+TEST_CASE("G and M numbers beyond any code are refused before they are converted",
+          "[planner][fuzz][gcode]") {
+  // found by fuzz_gcode: G305098312 overflowed int (UBSan float-cast-overflow)
+  REQUIRE_THROWS_WITH(planner::read_gcode("G0 X0 Y0\nG305098312 X1\n", "g.ngc"),
+                      Catch::Contains("g.ngc:2:1:") && Catch::Contains("unsupported G code"));
+  REQUIRE_THROWS_WITH(planner::read_gcode("G0 X0 Y0\nM999999999\n", "m.ngc"),
+                      Catch::Contains("m.ngc:2:1:") && Catch::Contains("unsupported M code"));
+  REQUIRE_THROWS_WITH(planner::read_gcode("G0 X0 Y0\nM-5\n", "m.ngc"),
+                      Catch::Contains("m.ngc:2:1:") && Catch::Contains("unsupported M code"));
+}
+
+TEST_CASE("DXF count groups must come once and before what they count", "[planner][fuzz][dxf]") {
+  // dxflib resets its vertex index at group 90 and writes a bulge (42) at the
+  // index: a second 90 followed by a 42 would write before its array
+  const std::string head = "0\nSECTION\n2\nENTITIES\n0\nLWPOLYLINE\n8\n0\n";
+  const std::string tail = "0\nENDSEC\n0\nEOF\n";
+  const std::string square = "10\n0\n20\n0\n10\n100\n20\n0\n10\n100\n20\n100\n10\n0\n20\n100\n";
+  SECTION("twice") {
+    const std::string text = head + "90\n4\n70\n1\n" + square + "90\n4\n42\n0.5\n" + tail;
+    REQUIRE_THROWS_WITH(planner::read_dxf(text, "t.dxf"),
+                        Catch::Contains("t.dxf:") && Catch::Contains("group 90 given twice"));
+  }
+  SECTION("after the vertices") {
+    const std::string text = head + "70\n1\n" + square + "90\n4\n" + tail;
+    REQUIRE_THROWS_WITH(planner::read_dxf(text, "t.dxf"),
+                        Catch::Contains("group 10 before the count (group 90)"));
+  }
+  SECTION("a spline degree given twice") {
+    const std::string text =
+        "0\nSECTION\n2\nENTITIES\n0\nSPLINE\n8\n0\n70\n8\n71\n2\n71\n100\n72\n6\n73\n3\n74\n0\n"
+        "40\n0\n40\n0\n40\n0\n40\n1\n40\n1\n40\n1\n10\n0\n20\n0\n10\n50\n20\n50\n10\n100\n20\n0\n" +
+        tail;
+    REQUIRE_THROWS_WITH(planner::read_dxf(text, "t.dxf"), Catch::Contains("group 71 given twice"));
+  }
+  SECTION("the square itself reads") {
+    const std::string text = head + "90\n4\n70\n1\n" + square + tail;
+    REQUIRE(planner::read_dxf(text, "t.dxf").contour.segments.size() == 4);
+  }
+}
