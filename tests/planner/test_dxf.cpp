@@ -184,6 +184,24 @@ TEST_CASE("an ELLIPSE is fitted with biarcs within the tolerance", "[planner][dx
   CHECK(d.contour.is_ccw());
 }
 
+TEST_CASE("mixed units: $MEASUREMENT disagreeing with $INSUNITS is noted, $INSUNITS wins",
+          "[planner][dxf]") {
+  const std::string body = dxf_line(0, 0, 1, 0) + dxf_line(1, 0, 1, 1) + dxf_line(1, 1, 0, 0);
+  auto head = [](int units, int measurement) {
+    return dxf({{0, "SECTION"}, {2, "HEADER"}, {9, "$INSUNITS"}, {70, std::to_string(units)},
+                {9, "$MEASUREMENT"}, {70, std::to_string(measurement)}, {0, "ENDSEC"}});
+  };
+  const auto inch_metric = read_dxf(drawing(body, head(1, 1)), "mixed.dxf");
+  CHECK(inch_metric.mm_per_unit == 25.4);
+  CHECK(has_note(inch_metric.notes, "mixed units: $MEASUREMENT = 1 says metric but $INSUNITS = 1 "
+                                    "says inches; the coordinates are read in inches"));
+  const auto mm_imperial = read_dxf(drawing(body, head(4, 0)), "mixed.dxf");
+  CHECK(mm_imperial.mm_per_unit == 1.0);
+  CHECK(has_note(mm_imperial.notes, "mixed units: $MEASUREMENT = 0 says imperial"));
+  const auto agree = read_dxf(drawing(body, head(4, 1)), "mm.dxf");
+  CHECK_FALSE(has_note(agree.notes, "mixed units"));
+}
+
 TEST_CASE("$INSUNITS converts drawing units to mm", "[planner][dxf]") {
   const auto inch = read_dxf_file(dxf_dir + "inches.dxf");
   CHECK(inch.mm_per_unit == 25.4);
