@@ -2,6 +2,8 @@
 // Interpolator throughput: samples per second (items_per_second) for a
 // synthetic ~5 m closed path of lines and arcs at T_s = 1 ms. To be switched
 // to the curtain-wall scenario once the planner and scenarios are in.
+#include <glassgrind/planner/gcode.hpp>
+#include <glassgrind/planner/plan.hpp>
 #include <glassgrind/sim/kinematics.hpp>
 
 #include <benchmark/benchmark.h>
@@ -107,6 +109,24 @@ void BM_check_kinematics_synthetic_panel(benchmark::State& state) {
                           static_cast<std::int64_t>(s.size()));
 }
 BENCHMARK(BM_check_kinematics_synthetic_panel)->Unit(benchmark::kMillisecond);
+
+/// The paper's curtain-wall panel as planned (four-arc), at T_s = 1 ms.
+void BM_interpolate_loop_curtain_wall(benchmark::State& state) {
+  const auto prog = glassgrind::planner::read_gcode_file(GLASSGRIND_SOURCE_DIR "/scenarios/curtain-wall/panel.ngc");
+  const ToolPath path = glassgrind::planner::plan(prog.contour, glassgrind::planner::PlanParams{});
+  glassgrind::sim::Samples s;
+  glassgrind::sim::interpolate_into(path, s, 0.001);
+  std::size_t samples = 0;
+  for (auto _ : state) {
+    glassgrind::sim::interpolate_into(path, s, 0.001);
+    samples += s.size();
+    benchmark::DoNotOptimize(s.x_mm.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["samples_per_run"] = static_cast<double>(s.size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(samples));
+}
+BENCHMARK(BM_interpolate_loop_curtain_wall)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
