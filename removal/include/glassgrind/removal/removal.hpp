@@ -38,6 +38,14 @@ struct WorkpieceSpec {
   void validate() const;
 };
 
+/// The default blank: the part (any orientation) dilated by stock_mm with
+/// mitred corners — lines offset outward and intersected with their
+/// neighbours, arcs' radii changed by ±stock_mm — so a convex corner of half
+/// angle φ gets its raw tip stock_mm / sin φ beyond Q (eq 2). Returned CCW.
+/// Throws Error if stock_mm is not positive or a concave arc is smaller than
+/// stock_mm.
+geometry::Contour default_blank(const geometry::Contour& part, double stock_mm);
+
 /// The depth metrics of one interpolation cycle (DESIGN.md, "Depth metrics").
 struct CycleMetrics {
   double removed_area_mm2 = 0.0;  ///< ΔA_k

@@ -1,0 +1,320 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Private to removal/: what both engines share — the workpiece, the swept
+// regions of the wheel path, spatial indexes, and the final-shape analysis.
+#include "exact_region.hpp"
+
+#include <glassgrind/removal/removal.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace glassgrind::removal::detail {
+
+using geometry::cross;
+using geometry::Segment;
+
+/// Below this step (mm) the wheel counts as standing still; the step is
+/// merged into the next one.
+inline constexpr double min_step_mm = 1e-9;
+/// Largest distance (mm) of a sample from the line or circle of the path piece
+/// it is added to.
+inline constexpr double piece_fit_tolerance_mm = 1e-9;
+/// Largest turn (rad) of one arc piece of the recorded path.
+inline constexpr double max_piece_sweep_rad = geometry::pi / 2;
+/// Tile edge (mm) of the exact stock.
+inline constexpr double tile_mm = 4.0;
+/// Stock within this distance (mm) outside a swept region counts as swept
+/// when a whole tile is cleared at once (it is rounding dust).
+inline constexpr double clear_tolerance_mm = 1e-9;
+/// Spacing (mm) of the deviation stations along the part contour.
+inline constexpr double deviation_spacing_mm = 0.1;
+/// Remaining stock within this radius of a corner tip (mm) is the tip stock.
+inline constexpr double tip_radius_mm = 2.0;
+/// The corner angle is fitted to the ground edges over this range from Q (mm).
+inline constexpr double angle_fit_from_mm = 5.0, angle_fit_to_mm = 30.0;
+
+inline double sq(double x) { return x * x; }
+
+/// Distance from x to segment [a, b].
+inline double dist_to_segment(const Vec2& x, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double dd = d.squaredNorm();
+  double t = dd > 0.0 ? (x - a).dot(d) / dd : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return (x - (a + t * d)).norm();
+}
+
+/// A region swept by the wheel (radius rho) along a straight segment (p..q,
+/// p == q gives a disc) or a circular arc (centre o, radius r, from angle a0
+/// by the signed sweep; p and q are then its end points).
+struct Sweep {
+  bool is_arc = false;
+  Vec2 p = Vec2::Zero(), q = Vec2::Zero();
+  Vec2 o = Vec2::Zero();
+  double r = 0.0, a0 = 0.0, sweep = 0.0;
+  Vec2 e0 = Vec2::Zero(), e1 = Vec2::Zero();  ///< arc: unit directions from o to p and q
+  double rho = 0.0;
+  /// False when the end disc at q lies inside another region of the same
+  /// union (a younger neighbour with a larger radius): its boundary is then
+  /// left out of the exact area computation.
+  bool front_cap = true;
+  /// The same for the end disc at p.
+  bool rear_cap = true;
+
+  static Sweep segment(const Vec2& p, const Vec2& q, double rho) {
+    Sweep s;
+    s.p = p;
+    s.q = q;
+    s.rho = rho;
+    return s;
+  }
+  static Sweep arc(const Vec2& o, double r, double a0, double sweep, double rho) {
+    Sweep s;
+    s.is_arc = true;
+    s.o = o;
+    s.r = r;
+    s.a0 = a0;
+    s.sweep = sweep;
+    s.rho = rho;
+    s.e0 = geometry::unit(a0);
+    s.e1 = geometry::unit(a0 + sweep);
+    s.p = o + r * s.e0;
+    s.q = o + r * s.e1;
+    return s;
+  }
+  /// True if angle psi (about o) lies within the arc's range.
+  bool in_range(double psi) const {
+    const double t = sweep > 0.0 ? geometry::wrap_two_pi(psi - a0) : geometry::wrap_two_pi(a0 - psi);
+    return t <= std::abs(sweep);
+  }
+  /// Distance from x to the path (segment or arc).
+  double core_distance(const Vec2& x) const {
+    if (!is_arc) return dist_to_segment(x, p, q);
+    const Vec2 d = x - o;
+    const double rr = d.norm();
+    // within the angular range (|sweep| < π): between e0 and e1
+    const bool in = sweep > 0.0 ? (cross(e0, d) >= 0.0 && cross(d, e1) >= 0.0)
+                                : (cross(e0, d) <= 0.0 && cross(d, e1) <= 0.0);
+    if (rr > 0.0 && in) return std::abs(rr - r);
+    return std::min((x - p).norm(), (x - q).norm());
+  }
+  bool contains(const Vec2& x) const { return core_distance(x) <= rho; }
+  /// Bounding box of the path itself.
+  Box core_box() const;
+  /// Bounding box of the swept region.
+  Box box() const { return core_box().inflated(rho); }
+  /// A simple CCW polygon of the swept region. Arcs are split into chords
+  /// with error <= fine_chord_mm (vertices placed so each chord wedge keeps
+  /// the sector's area) where they pass the box `focus`, and
+  /// into coarse chords elsewhere.
+  Ring polygon(double fine_chord_mm, const Box& focus) const;
+  /// Polygon pieces whose union is the swept region (one for a segment,
+  /// three — sector and end discs — for an arc).
+  std::vector<Ring> polygons(double fine_chord_mm, const Box& focus) const;
+};
+
+/// A static bounding-volume tree over boxes.
+class BoxTree {
+ public:
+  void build(const std::vector<Box>& boxes);
+  /// Calls fn(i) for every item whose box passes accept(box) along a path of
+  /// accepted node boxes.
+  template <class Accept, class Fn>
+  void query(Accept&& accept, Fn&& fn) const {
+    if (nodes_.empty()) return;
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[static_cast<std::size_t>(stack[--top])];
+      if (!accept(n.box)) continue;
+      if (n.left < 0) {
+        for (int i = n.begin; i < n.end; ++i) {
+          const int item = items_[static_cast<std::size_t>(i)];
+          if (accept(boxes_[static_cast<std::size_t>(item)])) fn(item);
+        }
+      } else if (top + 2 <= 128) {
+        stack[top++] = n.left;
+        stack[top++] = n.right;
+      }
+    }
+  }
+  bool empty() const { return nodes_.empty(); }
+
+ private:
+  struct Node {
+    Box box;
+    int left = -1, right = -1;
+    int begin = 0, end = 0;
+  };
+  int build_node(int begin, int end, int depth);
+  std::vector<Node> nodes_;
+  std::vector<int> items_;
+  std::vector<Box> boxes_;
+  std::vector<Vec2> centres_;
+};
+
+/// Minimum and maximum distance from c to box b.
+inline double box_min_dist(const Box& b, const Vec2& c) {
+  const double dx = std::max({b.x0 - c.x(), 0.0, c.x() - b.x1});
+  const double dy = std::max({b.y0 - c.y(), 0.0, c.y() - b.y1});
+  return std::sqrt(dx * dx + dy * dy);
+}
+inline double box_max_dist(const Box& b, const Vec2& c) {
+  const double dx = std::max(std::abs(b.x0 - c.x()), std::abs(b.x1 - c.x()));
+  const double dy = std::max(std::abs(b.y0 - c.y()), std::abs(b.y1 - c.y()));
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+/// Distance from segment [a, b] to box bx (0 if they meet).
+inline double segment_box_distance(const Vec2& a, const Vec2& b, const Box& bx) {
+  if (bx.contains(a) || bx.contains(b)) return 0.0;
+  double d = std::min(box_min_dist(bx, a), box_min_dist(bx, b));
+  const Vec2 c[4] = {{bx.x0, bx.y0}, {bx.x1, bx.y0}, {bx.x1, bx.y1}, {bx.x0, bx.y1}};
+  for (int i = 0; i < 4; ++i) {
+    d = std::min(d, dist_to_segment(c[i], a, b));
+    const Vec2& p = c[i];
+    const Vec2& q = c[(i + 1) % 4];
+    const double o1 = cross(b - a, p - a), o2 = cross(b - a, q - a);
+    const double o3 = cross(q - p, a - p), o4 = cross(q - p, b - p);
+    if (((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0))) return 0.0;
+  }
+  return d;
+}
+
+/// A directed stock edge: the stock lies on its left.
+struct Edge {
+  Vec2 a = Vec2::Zero(), b = Vec2::Zero();
+};
+
+/// The stock boundary as double-precision edges with a BVH and a point-location
+/// grid.
+class StockIndex {
+ public:
+  void build(const std::vector<Ring>& rings);
+  /// True if p lies in the stock (interior; boundary points either way).
+  bool inside(const Vec2& p) const;
+  const std::vector<Edge>& edges() const { return edges_; }
+  const BoxTree& tree() const { return tree_; }
+  const Box& bbox() const { return bbox_; }
+  /// Edges registered in the grid cells that box b overlaps (may repeat).
+  template <class Fn>
+  void edges_near(const Box& b, Fn&& fn) const {
+    if (nx_ == 0) return;
+    const int i0 = std::max(0, cell_x(b.x0)), i1 = std::min(nx_ - 1, cell_x(b.x1));
+    const int j0 = std::max(0, cell_y(b.y0)), j1 = std::min(ny_ - 1, cell_y(b.y1));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
+                              static_cast<std::size_t>(i);
+        for (int k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k)
+          fn(cell_edges_[static_cast<std::size_t>(k)]);
+      }
+  }
+  std::size_t memory_bytes() const;
+
+ private:
+  int cell_x(double x) const { return static_cast<int>(std::floor((x - ox_) / h_)); }
+  int cell_y(double y) const { return static_cast<int>(std::floor((y - oy_) / h_)); }
+  std::vector<Edge> edges_;
+  BoxTree tree_;
+  Box bbox_;
+  double ox_ = 0.0, oy_ = 0.0, h_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<int> cell_begin_;
+  std::vector<int> cell_edges_;
+  std::vector<unsigned char> centre_inside_;
+};
+
+/// The workpiece both engines start from.
+struct Workpiece {
+  double R = 75.0;          ///< wheel radius
+  double chord_mm = 1e-4;   ///< chord tolerance of part and blank
+  geometry::Contour part;   ///< CCW
+  Ring part_ring;           ///< CCW polygon of the part
+  Ring blank_ring;          ///< CCW polygon of the blank
+  ExactRegion stock;        ///< blank − part, exact
+  std::vector<Ring> stock_rings;  ///< the same in doubles
+  double stock_area = 0.0;
+  std::vector<CornerTip> tips;
+  BoxTree part_tree;        ///< over part.segments
+  std::vector<Box> part_boxes;
+};
+
+/// Validates the spec and builds the workpiece. Throws Error.
+Workpiece build_workpiece(const WorkpieceSpec& spec);
+
+/// The default blank: the part dilated by stock_mm with mitred corners.
+geometry::Contour dilate_mitred(const geometry::Contour& part_ccw, double stock_mm);
+
+/// Per-cycle metrics that do not depend on the removal engine: the nearest tip
+/// and the overcut of the finished part.
+class CycleGeometry {
+ public:
+  explicit CycleGeometry(const Workpiece& wp) : wp_(&wp) {}
+  void fill(const Vec2& c, CycleMetrics& m);
+
+ private:
+  const Workpiece* wp_;
+  Vec2 ref_ = Vec2(1e300, 1e300);
+  std::vector<int> near_;  ///< part segments within reach of ref_
+  double reach_ = 0.0;
+};
+
+/// The wheel path as a sequence of pieces (lines and arcs fitted to the
+/// samples), shared by both engines for the final overcut and by the fast
+/// engine for its exclusion regions.
+class PathRecorder {
+ public:
+  struct Piece {
+    int first = 0, last = 0;  ///< sample indices, inclusive
+    bool is_arc = false;
+    Vec2 o = Vec2::Zero();
+    double r = 0.0, a0 = 0.0, sweep = 0.0;  ///< arc, from sample first to sample last
+  };
+  /// Adds a sample; returns the index of a piece that this closed, or -1.
+  int add(const Vec2& c);
+  const std::vector<Vec2>& samples() const { return samples_; }
+  const std::vector<Piece>& closed() const { return closed_; }
+  /// The swept region of closed piece i (its radius field to be set by the caller).
+  const Sweep& closed_sweep(int i) const { return closed_sweeps_[static_cast<std::size_t>(i)]; }
+  const Piece& current() const { return cur_; }
+  bool has_samples() const { return !samples_.empty(); }
+  /// The swept region of a closed piece.
+  Sweep sweep_of(const Piece& p, double rho) const;
+  /// Every swept region of the whole path, current piece included.
+  std::vector<Sweep> all_sweeps(double rho) const;
+  /// The swept regions of the current piece up to its last sample: its last
+  /// step exactly (radius rho_step) and, for an arc, the older part as an arc
+  /// sweep (radius rho_older). Appended to out.
+  void current_exclusions(std::vector<Sweep>& out, double rho_step, double rho_older) const;
+  /// A lower bound of the distance from the path of sweep w to box b.
+  static double core_box_distance(const Sweep& w, const Box& b);
+
+ private:
+  bool fits(const Vec2& c) const;
+  bool try_start(const Vec2& c);
+  void close(Piece done);
+  void refit();
+  std::vector<Vec2> samples_;
+  std::vector<Piece> closed_;
+  std::vector<Sweep> closed_sweeps_;
+  Piece cur_;
+  int fit_n_ = 0;  ///< samples in the piece at its last refit
+};
+
+/// Measures the ground shape from the remaining stock rings.
+FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, double removed_mm2,
+                         const std::vector<Sweep>& path_sweeps);
+
+/// Area of polygon ring ∩ disc(c, r) (signed by the ring's orientation).
+double ring_disc_area(const Ring& ring, const Vec2& c, double r);
+
+/// Rethrows anything as Error naming the cycle and the wheel position.
+[[noreturn]] void rethrow_at_cycle(long cycle, const Vec2& c, const std::exception& e);
+
+}  // namespace glassgrind::removal::detail

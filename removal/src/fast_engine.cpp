@@ -1,0 +1,505 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The fast removal engine.
+//
+// ── Design ────────────────────────────────────────────────────────────────
+// Model (shared with the reference engine). Between two samples the wheel
+// moves in a straight line, so cycle k removes
+//     F_k = S ∩ Σ_k \ U_(k−1),
+// S the initial stock (blank − part), Σ_k the stadium swept from c_(k−1) to
+// c_k (the hull of the two discs; the disc at the first sample), U_(k−1) the
+// union of everything swept before. ΔA_k = area(F_k).
+//
+// No Boolean operation runs per cycle, and the stock is never updated while
+// the wheel moves: S stays the initial stock, indexed once (a BVH over its
+// edges and a point-location grid), and what earlier cycles removed is
+// described instead by the recorded path. The samples are fitted online into
+// pieces — straight runs and circular arcs (PathRecorder) — and the region a
+// piece swept is one analytic primitive: a stadium for a line, the union of an
+// annular sector and two end discs for an arc. So U_(k−1) near the wheel is a
+// union of a handful of primitives: the last step (exact chord stadium), the
+// older part of the current piece, and the closed pieces that can reach the
+// wheel (found from a BVH query cached for 0.5 mm of travel).
+//
+// area(F_k) is then computed exactly by Green's theorem, A = ½∮(x dy − y dx),
+// over the boundary pieces of F_k (FrontSolver, front.cpp): every boundary
+// curve of S, Σ_k and the exclusion primitives, clipped to the thin annulus
+// about c_k that must contain F_k (R_T − s ≤ |p − c_k| ≤ √(R_T² + s²)), is
+// split at its crossings with the others and each piece is kept where it lies
+// inside S (known from the in/out label of each crossing with the oriented
+// stock edges, or one point-location query), inside Σ_k and outside every
+// exclusion; lines contribute ½ p×q, arcs ½[r²Δθ + (c−o)×Δp], exactly. This
+// is the transport theorem in integrated form: only circle-versus-stock-
+// boundary intersections are needed, and the integral over the cycle is exact
+// (no quadrature), so a straight edge gives h_eq = d_c to rounding.
+//
+// Old material is never counted twice. This is where the four-arc corner's
+// subtlety sits: its arcs BC and CD have radius r < R_T about O2 near the
+// tip, and the wheel circle there comes back over material that older discs
+// of the same arc already covered (points ~R_T − r from O2, near the side of
+// the wheel where v·n ≈ 0). Sampling the distance from such a point to the
+// arc shows it is minimal at the arc's first or latest sample, i.e. exactly in
+// the arc primitive's end discs, and the exclusion takes care of it. Revisits
+// (loop closure, lead-out, reversals) are handled the same way by the closed
+// pieces' primitives.
+//
+// Coincident boundaries (a path exactly R_T from the part puts Σ's side on the
+// part edge, and successive stadiums share sides) are resolved by symbolic
+// perturbation: Σ has radius R_T − ε, exclusion j radius R_T + (j+1)ε, with
+// ε = 1e-10 mm, far above rounding (~1e-13 mm) and far below anything
+// measured (the ring lost between cycles is 2ε × the cut width).
+//
+// The exact stock is only built at finish(), per 4 mm tile: a tile whose
+// stock lies (to 1e-9 mm) in one convex part of a swept region, or whose
+// stock boundary lies in the union of the convex parts of the swept regions
+// reaching it, is empty; the others get an exact CGAL Boolean (Epeck) of the
+// tile's stock minus those swept regions (caps polygonised with a 1e-5 mm
+// chord, finely only where they pass the tile). The per-cycle areas and this
+// exact remainder are independent computations, so removed + remaining =
+// initial is a real check (1e-7 on the test paths).
+//
+// Cost per cycle: clipping ~10 boundary curves to the annulus, ~10 curve
+// intersections, classifying ~20 pieces; ~1 µs on a straight edge and ~2 µs
+// on a pivot arc (where all wheel circles pass through the corner point).
+// ──────────────────────────────────────────────────────────────────────────
+#include "engines.hpp"
+#include "front.hpp"
+
+namespace glassgrind::removal::detail {
+
+namespace {
+/// The perturbation unit for coincident boundaries (mm).
+constexpr double eps_mm = 1e-10;
+/// Travel (mm) for which the stock-edge and piece candidates are kept.
+constexpr double refresh_mm = 0.5;
+/// Chord error of the swept regions subtracted at finish() (mm).
+constexpr double finish_chord_mm = 1e-5;
+/// Margin of the per-cycle annulus (mm).
+constexpr double annulus_margin_mm = 1e-7;
+
+/// Liang–Barsky clip of segment a–b to box b; false if outside.
+bool clip_to_box(Vec2& a, Vec2& b, const Box& bx) {
+  double t0 = 0.0, t1 = 1.0;
+  const Vec2 d = b - a;
+  auto edge = [&](double p, double q) {
+    if (p == 0.0) return q >= 0.0;
+    const double r = q / p;
+    if (p < 0.0) {
+      if (r > t1) return false;
+      if (r > t0) t0 = r;
+    } else {
+      if (r < t0) return false;
+      if (r < t1) t1 = r;
+    }
+    return true;
+  };
+  if (!edge(-d.x(), a.x() - bx.x0) || !edge(d.x(), bx.x1 - a.x()) || !edge(-d.y(), a.y() - bx.y0) ||
+      !edge(d.y(), bx.y1 - a.y()))
+    return false;
+  const Vec2 a0 = a;
+  a = a0 + t0 * d;
+  b = a0 + t1 * d;
+  return true;
+}
+
+class FastEngine final : public Engine {
+ public:
+  explicit FastEngine(Workpiece wp) : wp_(std::move(wp)), geo_(wp_) {
+    stock_.build(wp_.stock_rings);
+  }
+
+  CycleMetrics step(const Vec2& c, const Vec2& v, double /*dt_s*/) override {
+    const long k = cycle_++;
+    CycleMetrics m;
+    try {
+      if (!std::isfinite(c.x()) || !std::isfinite(c.y()))
+        throw Error("the wheel centre is not a finite position");
+      const double R = wp_.R;
+      const double rho_s = R - eps_mm;
+      if (!started_) {
+        started_ = true;
+        cand_.clear();
+        stock_.tree().query([&](const Box& b) { return box_min_dist(b, c) <= R; },
+                            [&](int i) { cand_.push_back(stock_.edges()[static_cast<std::size_t>(i)]); });
+        const Vec2 n = v.norm() > 0.0 ? Vec2(geometry::perp_left(v.normalized())) : Vec2(0.0, 1.0);
+        ex_.clear();
+        Box all;
+        for (const Edge& e : cand_) {
+          all.add(e.a);
+          all.add(e.b);
+        }
+        if (stock_.inside(c)) all.add(Box{c.x() - R, c.y() - R, c.x() + R, c.y() + R});
+        const FrontResult fr = solver_.solve(c, c, true, rho_s, ex_, cand_, 0.0,
+                                             R + annulus_margin_mm, n, stock_, all.inflated(R), 0.0, R);
+        record(m, fr, 0.0);
+        path_.add(c);
+        prev_ = c;
+        have_ref_ = false;
+        geo_.fill(c, m);
+        return m;
+      }
+      const double s = (c - prev_).norm();
+      if (s < min_step_mm) {
+        geo_.fill(c, m);
+        return m;
+      }
+      if (!have_ref_ || (c - ref_).norm() > refresh_mm || s > s_cap_) refresh(c, s);
+      // exclusions. Radii: the last step R + ε (the crescent's back, so the
+      // perturbation costs least), the older part of the current piece
+      // R + ε/2, closed pieces R + (2 + i)ε growing with age order. A disc at
+      // a piece end that a neighbour with a larger radius contains is left
+      // out of the boundary (it cannot bound F).
+      ex_.clear();
+      std::sort(relevant_.begin(), relevant_.end());
+      const int ncl = static_cast<int>(path_.closed().size());
+      for (std::size_t i = 0; i < relevant_.size(); ++i) {
+        Sweep w = path_.closed_sweep(relevant_[i]);
+        w.rho = R + (2.0 + static_cast<double>(i)) * eps_mm;
+        const int next = relevant_[i] + 1;
+        w.front_cap = !(next < ncl && i + 1 < relevant_.size() && relevant_[i + 1] == next);
+        ex_.push_back(w);
+      }
+      const std::size_t first_current = ex_.size();
+      path_.current_exclusions(ex_, R + eps_mm, R + 0.5 * eps_mm);
+      const bool prev_present = !relevant_.empty() && relevant_.back() == ncl - 1;
+      if (prev_present)
+        for (std::size_t i = first_current; i < ex_.size(); ++i)
+          if (ex_[i].p == path_.samples()[static_cast<std::size_t>(path_.current().first)])
+            ex_[i].rear_cap = false;
+      const Vec2 n = geometry::perp_left((c - prev_) / s);
+      const double rin = R + eps_mm - s - annulus_margin_mm;
+      const double rout = std::sqrt(rho_s * rho_s + s * s) + annulus_margin_mm;
+      const double drift = (c - ref_).norm();
+      const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, cand_, rin, rout, n, stock_,
+                                           roi_, rin_ref_ + drift, rout_ref_ - drift);
+      record(m, fr, s);
+      const std::size_t nclosed = path_.closed().size();
+      path_.add(c);
+      for (std::size_t i = nclosed; i < path_.closed().size(); ++i)
+        if (relevant_to_roi(static_cast<int>(i))) relevant_.push_back(static_cast<int>(i));
+      prev_ = c;
+      geo_.fill(c, m);
+    } catch (const std::exception& e) {
+      rethrow_at_cycle(k, c, e);
+    }
+    return m;
+  }
+
+  FinalShape finish() override {
+    try {
+      return analyse_shape(wp_, remaining_rings(), removed_, path_.all_sweeps(wp_.R));
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw Error(std::string("removal failed while measuring the ground shape: ") + e.what());
+    }
+  }
+
+  EngineKind kind() const override { return EngineKind::fast; }
+
+ private:
+  void record(CycleMetrics& m, const FrontResult& fr, double s) {
+    const double a = std::max(0.0, fr.area);
+    removed_ += a;
+    m.removed_area_mm2 = a;
+    m.h_eq_mm = s > 0.0 ? a / s : 0.0;
+    m.contact_arc_mm = fr.contact;
+    m.a_e_mm = fr.hi > fr.lo ? fr.hi - fr.lo : 0.0;
+  }
+
+  void refresh(const Vec2& c, double s) {
+    const double R = wp_.R;
+    have_ref_ = true;
+    ref_ = c;
+    s_cap_ = std::max(2.0 * s, 0.02);
+    // wide enough that a circle of radius ~R_T within s_cap of the wheel
+    // centre needs no clipping
+    const double rin = std::max(0.0, R - 2.0 * s_cap_ - refresh_mm - 1e-6);
+    const double rout = R + 2.0 * s_cap_ + refresh_mm + 1e-6;
+    rin_ref_ = rin;
+    rout_ref_ = rout;
+    cand_.clear();
+    roi_ = Box{};
+    const auto& edges = stock_.edges();
+    stock_.tree().query(
+        [&](const Box& b) { return box_min_dist(b, c) <= rout && box_max_dist(b, c) >= rin; },
+        [&](int i) {
+          const Edge& e = edges[static_cast<std::size_t>(i)];
+          // the part of the edge inside the thick annulus
+          const Vec2 d = e.b - e.a;
+          const double a = d.squaredNorm();
+          const Vec2 f = e.a - c;
+          const double b = f.dot(d), cc = f.squaredNorm();
+          const double disc_o = b * b - a * (cc - rout * rout);
+          if (a <= 0.0 || disc_o <= 0.0) return;
+          const double so = std::sqrt(disc_o);
+          const double lo = std::max(0.0, (-b - so) / a), hi = std::min(1.0, (-b + so) / a);
+          if (!(hi > lo)) return;
+          double in0 = 2.0, in1 = -1.0;
+          const double disc_i = b * b - a * (cc - rin * rin);
+          if (disc_i > 0.0) {
+            const double si = std::sqrt(disc_i);
+            in0 = (-b - si) / a;
+            in1 = (-b + si) / a;
+          }
+          bool any = false;
+          auto portion = [&](double t0, double t1) {
+            if (!(t1 > t0)) return;
+            any = true;
+            roi_.add(e.a + t0 * d);
+            roi_.add(e.a + t1 * d);
+          };
+          if (in1 >= in0) {
+            portion(lo, std::min(hi, in0));
+            portion(std::max(lo, in1), hi);
+          } else {
+            portion(lo, hi);
+          }
+          if (any) cand_.push_back(e);
+        });
+    if (cand_.empty() && stock_.inside(c + Vec2(R, 0.0))) {
+      roi_.add(c - Vec2(rout, rout));
+      roi_.add(c + Vec2(rout, rout));
+    }
+    // the annulus may bulge out of the box of the edge portions by the
+    // sagitta of its chord across the box
+    const double diag = roi_.empty() ? 0.0 : std::hypot(roi_.x1 - roi_.x0, roi_.y1 - roi_.y0);
+    roi_ = roi_.inflated(refresh_mm + 1.0 + diag * diag / (8.0 * R));
+    relevant_.clear();
+    for (std::size_t i = 0; i < path_.closed().size(); ++i)
+      if (relevant_to_roi(static_cast<int>(i))) relevant_.push_back(static_cast<int>(i));
+  }
+
+  bool relevant_to_roi(int piece) const {
+    if (roi_.empty()) return false;
+    Sweep w = path_.closed_sweep(piece);
+    w.rho = wp_.R;
+    if (!w.box().inflated(1e-6).intersects(roi_)) return false;
+    return PathRecorder::core_box_distance(w, roi_) <= wp_.R + 1e-6;
+  }
+
+  /// The remaining stock, exact, tile by tile.
+  std::vector<Ring> remaining_rings() const {
+    std::vector<Ring> out;
+    const std::vector<Sweep> sweeps = path_.all_sweeps(wp_.R);
+    std::vector<Box> boxes(sweeps.size());
+    for (std::size_t i = 0; i < sweeps.size(); ++i) boxes[i] = sweeps[i].box();
+    BoxTree tree;
+    tree.build(boxes);
+    const Box sb = stock_.bbox();
+    if (sb.empty()) return out;
+    const double ox = sb.x0 - 1e-3, oy = sb.y0 - 1e-3;
+    const int nx = static_cast<int>(std::ceil((sb.x1 - ox) / tile_mm)) + 1;
+    const int ny = static_cast<int>(std::ceil((sb.y1 - oy) / tile_mm)) + 1;
+    std::vector<int> stamp(stock_.edges().size(), -1);
+    std::vector<Vec2> verts;
+    std::vector<std::pair<Vec2, Vec2>> bound;
+    std::vector<int> near;
+    int tile_id = 0;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i, ++tile_id) {
+        const Box tb{ox + i * tile_mm, oy + j * tile_mm, ox + (i + 1) * tile_mm, oy + (j + 1) * tile_mm};
+        verts.clear();
+        bound.clear();
+        const Edge* base = stock_.edges().data();
+        stock_.edges_near(tb, [&](int e) {
+          if (stamp[static_cast<std::size_t>(e)] == tile_id) return;
+          stamp[static_cast<std::size_t>(e)] = tile_id;
+          Vec2 a = base[e].a, b = base[e].b;
+          if (clip_to_box(a, b, tb)) {
+            verts.push_back(a);
+            verts.push_back(b);
+            bound.emplace_back(a, b);
+          }
+        });
+        for (const Vec2& q : {Vec2(tb.x0, tb.y0), Vec2(tb.x1, tb.y0), Vec2(tb.x1, tb.y1), Vec2(tb.x0, tb.y1)})
+          if (stock_.inside(q)) verts.push_back(q);
+        if (verts.empty()) continue;
+        near.clear();
+        tree.query([&](const Box& b) { return b.intersects(tb); }, [&](int s) {
+          const Sweep& w = sweeps[static_cast<std::size_t>(s)];
+          if (PathRecorder::core_box_distance(w, tb) <= w.rho) near.push_back(s);
+        });
+        bool covered = false;
+        for (int s : near) {
+          const Sweep& w = sweeps[static_cast<std::size_t>(s)];
+          if (covers(w, verts)) {
+            covered = true;
+            break;
+          }
+        }
+        if (!covered && covered_by_union(near, sweeps, tb, bound)) covered = true;
+        if (covered) continue;
+        ExactRegion reg = ExactRegion::intersection_of(wp_.stock, ExactRegion::box(tb));
+        if (reg.empty()) continue;
+        for (int s : near)
+          for (const Ring& poly : sweeps[static_cast<std::size_t>(s)].polygons(finish_chord_mm, tb.inflated(0.01))) {
+            reg.difference(ExactRegion::polygon(poly));
+            if (reg.empty()) break;
+          }
+        for (Ring& r : reg.rings()) out.push_back(std::move(r));
+      }
+    return out;
+  }
+
+  /// True if the boundary of the tile's stock (the clipped stock edges and
+  /// the parts of the tile sides inside the stock) lies in the union of the
+  /// convex parts of the sweeps. The union of sweeps along a path has no
+  /// hole as small as a tile (a hole needs the wheel to circle it at more
+  /// than R_T), so the tile's stock then lies in it too.
+  bool covered_by_union(const std::vector<int>& near, const std::vector<Sweep>& sweeps, const Box& tb,
+                        std::vector<std::pair<Vec2, Vec2>>& bound) const {
+    if (near.empty()) return false;
+    // the tile sides inside the stock
+    const Vec2 corner[4] = {{tb.x0, tb.y0}, {tb.x1, tb.y0}, {tb.x1, tb.y1}, {tb.x0, tb.y1}};
+    const std::size_t nclip = bound.size();
+    std::vector<double> ts;
+    for (int k = 0; k < 4; ++k) {
+      const Vec2& a = corner[k];
+      const Vec2& b = corner[(k + 1) % 4];
+      const Vec2 d = b - a;
+      const double len = d.norm();
+      ts.assign({0.0, 1.0});
+      for (std::size_t i = 0; i < nclip; ++i)
+        for (const Vec2& q : {bound[i].first, bound[i].second}) {
+          const double t = (q - a).dot(d) / (len * len);
+          if (std::abs(cross(d / len, q - a)) <= 1e-9 && t > 0.0 && t < 1.0) ts.push_back(t);
+        }
+      std::sort(ts.begin(), ts.end());
+      for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
+        if (ts[i + 1] - ts[i] <= 1e-12) continue;
+        if (stock_.inside(a + 0.5 * (ts[i] + ts[i + 1]) * d)) bound.emplace_back(a + ts[i] * d, a + ts[i + 1] * d);
+      }
+    }
+    std::vector<std::pair<double, double>> iv;
+    for (const auto& [a, b] : bound) {
+      const double len = (b - a).norm();
+      if (len <= 1e-12) continue;
+      iv.clear();
+      for (int s : near) segment_in_sweep(a, b, sweeps[static_cast<std::size_t>(s)], iv);
+      std::sort(iv.begin(), iv.end());
+      double reach = 0.0;
+      const double gap = clear_tolerance_mm / len;
+      for (const auto& [lo, hi] : iv) {
+        if (lo > reach + gap) break;
+        reach = std::max(reach, hi);
+      }
+      if (reach < 1.0 - gap) return false;
+    }
+    return true;
+  }
+
+  /// Parameter intervals of segment a–b inside the convex parts of sweep w
+  /// grown by the clear tolerance.
+  static void segment_in_sweep(const Vec2& a, const Vec2& b, const Sweep& w,
+                               std::vector<std::pair<double, double>>& out) {
+    const Vec2 d = b - a;
+    const double rho = w.rho + clear_tolerance_mm;
+    auto disc = [&](const Vec2& c, double r, double& lo, double& hi) {
+      const Vec2 f = a - c;
+      const double A = d.squaredNorm(), B = f.dot(d), C = f.squaredNorm() - r * r;
+      const double D = B * B - A * C;
+      if (A <= 0.0 || D < 0.0) return false;
+      const double sq = std::sqrt(D);
+      lo = std::max(lo, (-B - sq) / A);
+      hi = std::min(hi, (-B + sq) / A);
+      return hi > lo;
+    };
+    auto half = [&](const Vec2& n, double off, double& lo, double& hi) {
+      // n·(a + t d) >= off
+      const double nd = n.dot(d), na = n.dot(a) - off;
+      if (std::abs(nd) < 1e-300) return na >= 0.0;
+      const double t = -na / nd;
+      if (nd > 0.0) lo = std::max(lo, t);
+      else hi = std::min(hi, t);
+      return hi > lo;
+    };
+    auto push_disc = [&](const Vec2& c, double r) {
+      double lo = 0.0, hi = 1.0;
+      if (disc(c, r, lo, hi)) out.emplace_back(lo, hi);
+    };
+    push_disc(w.p, rho);
+    push_disc(w.q, rho);
+    if (!w.is_arc) {
+      const Vec2 u0 = w.q - w.p;
+      const double L = u0.norm();
+      if (L <= 0.0) return;
+      const Vec2 u = u0 / L, n = geometry::perp_left(u);
+      double lo = 0.0, hi = 1.0;
+      if (half(u, u.dot(w.p), lo, hi) && half(-u, -u.dot(w.q), lo, hi) &&
+          half(n, n.dot(w.p) - rho, lo, hi) && half(-n, -n.dot(w.p) - rho, lo, hi))
+        out.emplace_back(lo, hi);
+      return;
+    }
+    if (std::abs(w.sweep) > geometry::pi) return;
+    // annular sector: annulus ∩ wedge
+    const double sg = w.sweep > 0.0 ? 1.0 : -1.0;
+    const Vec2 n0 = sg * Vec2(-w.e0.y(), w.e0.x());   // cross(e0, x−o)·sg >= 0
+    const Vec2 n1 = sg * Vec2(w.e1.y(), -w.e1.x());   // cross(x−o, e1)·sg >= 0
+    double wl = 0.0, wh = 1.0;
+    if (!half(n0, n0.dot(w.o), wl, wh) || !half(n1, n1.dot(w.o), wl, wh)) return;
+    double lo = wl, hi = wh;
+    if (!disc(w.o, w.r + rho, lo, hi)) return;
+    const double rin = w.r - rho;
+    if (rin <= 0.0) {
+      out.emplace_back(lo, hi);
+      return;
+    }
+    double ilo = lo, ihi = hi;
+    if (!disc(w.o, rin, ilo, ihi)) {
+      out.emplace_back(lo, hi);
+      return;
+    }
+    if (ilo > lo) out.emplace_back(lo, ilo);
+    if (hi > ihi) out.emplace_back(ihi, hi);
+  }
+
+  /// True if every point lies in one convex part of sweep w (within the clear tolerance).
+  static bool covers(const Sweep& w, const std::vector<Vec2>& pts) {
+    const double lim = w.rho + clear_tolerance_mm;
+    auto all = [&](auto&& f) {
+      for (const Vec2& p : pts)
+        if (!f(p)) return false;
+      return true;
+    };
+    if (!w.is_arc) return all([&](const Vec2& p) { return w.core_distance(p) <= lim; });
+    if (all([&](const Vec2& p) { return (p - w.p).norm() <= lim; })) return true;
+    if (all([&](const Vec2& p) { return (p - w.q).norm() <= lim; })) return true;
+    if (w.r <= w.rho && std::abs(w.sweep) <= geometry::pi)
+      return all([&](const Vec2& p) {
+        const Vec2 d = p - w.o;
+        const double rr = d.norm();
+        if (rr > w.r + lim) return false;
+        if (rr <= 1e-12) return true;
+        // angular slack equivalent to the clear tolerance
+        const double slack = clear_tolerance_mm / rr;
+        const double psi = std::atan2(d.y(), d.x());
+        return w.in_range(psi) || w.in_range(psi + slack) || w.in_range(psi - slack);
+      });
+    return false;
+  }
+
+  Workpiece wp_;
+  CycleGeometry geo_;
+  PathRecorder path_;
+  StockIndex stock_;
+  FrontSolver solver_;
+  std::vector<Edge> cand_;
+  std::vector<Sweep> ex_;
+  std::vector<int> relevant_;
+  Box roi_;
+  Vec2 ref_ = Vec2::Zero();
+  double s_cap_ = 0.0;
+  double rin_ref_ = 0.0, rout_ref_ = 0.0;
+  bool have_ref_ = false;
+  bool started_ = false;
+  Vec2 prev_ = Vec2::Zero();
+  long cycle_ = 0;
+  double removed_ = 0.0;
+};
+}  // namespace
+
+std::unique_ptr<Engine> make_fast_engine(Workpiece wp) {
+  return std::make_unique<FastEngine>(std::move(wp));
+}
+
+}  // namespace glassgrind::removal::detail

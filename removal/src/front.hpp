@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Private to removal/: exact area of (stock ∩ Σ) minus a union of swept
+// regions, by Green's theorem over the boundary pieces (see fast_engine.cpp).
+#include "common.hpp"
+
+namespace glassgrind::removal::detail {
+
+/// One boundary curve: a segment p0 + u (p1 − p0), u ∈ [ua, ub], or an arc
+/// c + r (cos u, sin u), u ∈ [ua, ub] (CCW). dir = −1 traverses it backwards.
+struct Elem {
+  Vec2 p0 = Vec2::Zero(), p1 = Vec2::Zero();
+  Vec2 c = Vec2::Zero();
+  double r = 0.0;
+  double ua = 0.0, ub = 1.0;
+  bool arc = false;
+  signed char dir = 1;
+  bool own = false;   ///< cap of an arc sweep: kept only where on its own boundary
+  bool virt = false;  ///< splits the owner's caps, contributes nothing
+  bool dead = false;
+  bool has_s = false;
+  bool s_in0 = false;
+  int owner = -1;     ///< −1 stock edge, 0 the new sweep Σ, 1.. exclusion regions
+  Box box;
+  Vec2 pa = Vec2::Zero(), pb = Vec2::Zero();  ///< points at ua and ub
+  Vec2 point(double u) const {
+    return arc ? Vec2(c + r * geometry::unit(u)) : Vec2(p0 + u * (p1 - p0));
+  }
+  Vec2 tangent(double u) const {
+    return arc ? Vec2(-std::sin(u), std::cos(u)) : Vec2(p1 - p0);
+  }
+};
+
+/// What one cycle's computation returns.
+struct FrontResult {
+  double area = 0.0;     ///< mm²
+  double contact = 0.0;  ///< length of Σ's front arc on the boundary (mm)
+  double lo = 1e300, hi = -1e300;  ///< extent of the region along n
+};
+
+/// The per-cycle solver, with scratch buffers reused from cycle to cycle.
+class FrontSolver {
+ public:
+  /// Σ: the stadium from c0 to c1 (c0 == c1 for the first cycle: a disc) of
+  /// radius rho_sigma; ex: the exclusion regions (union); stock: candidate
+  /// stock edges (stock on the left) covering the annulus rin..rout about c1,
+  /// and indeed the wider annulus safe_in..safe_out (an element wholly inside
+  /// that needs no clipping); roi: a box that contains stock ∩ annulus.
+  FrontResult solve(const Vec2& c0, const Vec2& c1, bool first, double rho_sigma,
+                    const std::vector<Sweep>& ex, const std::vector<Edge>& stock, double rin,
+                    double rout, const Vec2& n, const StockIndex& locator, const Box& roi,
+                    double safe_in, double safe_out);
+
+ private:
+  struct Split {
+    int e;
+    double u;
+    signed char lab;
+    Vec2 pt;
+    bool operator<(const Split& o) const { return e != o.e ? e < o.e : u < o.u; }
+  };
+  struct Piece {
+    int e;
+    double a, b;
+    Vec2 pa, pb;
+  };
+  void add_clipped(const Elem& e, const Vec2& ck, double rin, double rout);
+  void add_sweep(const Sweep& sw, int owner);
+  void intersect(int i, int j, bool stock_pair);
+  std::vector<Elem> tmp_;
+  std::vector<Elem> el_;
+  std::vector<Split> sp_;
+  std::vector<Piece> pc_;
+  Box roi_;
+  double safe_in_ = 0.0, safe_out_ = 0.0;
+};
+
+}  // namespace glassgrind::removal::detail

@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Spatial indexes: a bounding-volume tree over boxes and the stock edge index
+// with its point-location grid.
+#include "common.hpp"
+
+#include <numeric>
+
+namespace glassgrind::removal::detail {
+
+void BoxTree::build(const std::vector<Box>& boxes) {
+  boxes_ = boxes;
+  nodes_.clear();
+  items_.resize(boxes.size());
+  std::iota(items_.begin(), items_.end(), 0);
+  centres_.resize(boxes.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    centres_[i] = Vec2(0.5 * (boxes[i].x0 + boxes[i].x1), 0.5 * (boxes[i].y0 + boxes[i].y1));
+  if (boxes.empty()) return;
+  nodes_.reserve(2 * boxes.size() / 2 + 4);
+  build_node(0, static_cast<int>(boxes.size()), 0);
+}
+
+int BoxTree::build_node(int begin, int end, int depth) {
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.emplace_back();
+  Box b, cb;
+  for (int i = begin; i < end; ++i) {
+    b.add(boxes_[static_cast<std::size_t>(items_[static_cast<std::size_t>(i)])]);
+    cb.add(centres_[static_cast<std::size_t>(items_[static_cast<std::size_t>(i)])]);
+  }
+  nodes_[static_cast<std::size_t>(id)].box = b;
+  if (end - begin <= 4 || depth >= 60) {
+    nodes_[static_cast<std::size_t>(id)].begin = begin;
+    nodes_[static_cast<std::size_t>(id)].end = end;
+    return id;
+  }
+  const bool split_x = (cb.x1 - cb.x0) >= (cb.y1 - cb.y0);
+  const int mid = (begin + end) / 2;
+  std::nth_element(items_.begin() + begin, items_.begin() + mid, items_.begin() + end,
+                   [&](int l, int r) {
+                     const Vec2& a = centres_[static_cast<std::size_t>(l)];
+                     const Vec2& c = centres_[static_cast<std::size_t>(r)];
+                     return split_x ? a.x() < c.x() : a.y() < c.y();
+                   });
+  const int left = build_node(begin, mid, depth + 1);
+  const int right = build_node(mid, end, depth + 1);
+  nodes_[static_cast<std::size_t>(id)].left = left;
+  nodes_[static_cast<std::size_t>(id)].right = right;
+  return id;
+}
+
+namespace {
+inline double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return cross(b - a, c - a); }
+}  // namespace
+
+void StockIndex::build(const std::vector<Ring>& rings) {
+  edges_.clear();
+  bbox_ = Box{};
+  for (const Ring& r : rings) {
+    if (r.size() < 3) continue;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const Vec2& a = r[i];
+      const Vec2& b = r[(i + 1) % r.size()];
+      if (a == b) continue;
+      edges_.push_back({a, b});
+      bbox_.add(a);
+    }
+  }
+  std::vector<Box> boxes(edges_.size());
+  for (std::size_t i = 0; i < edges_.size(); ++i) {
+    boxes[i].add(edges_[i].a);
+    boxes[i].add(edges_[i].b);
+  }
+  tree_.build(boxes);
+  nx_ = ny_ = 0;
+  cell_begin_.clear();
+  cell_edges_.clear();
+  centre_inside_.clear();
+  if (edges_.empty()) return;
+  const double w = bbox_.x1 - bbox_.x0, hgt = bbox_.y1 - bbox_.y0;
+  h_ = std::max(1.0, std::sqrt(std::max(w * hgt, 1.0) / 4e6));
+  ox_ = bbox_.x0 - h_;
+  oy_ = bbox_.y0 - h_;
+  nx_ = static_cast<int>(std::ceil(w / h_)) + 3;
+  ny_ = static_cast<int>(std::ceil(hgt / h_)) + 3;
+  const std::size_t ncell = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  // register each edge in the cells it passes, row by row
+  auto for_cells = [&](const Edge& e, auto&& fn) {
+    const double ylo = std::min(e.a.y(), e.b.y()), yhi = std::max(e.a.y(), e.b.y());
+    const int j0 = std::max(0, cell_y(ylo)), j1 = std::min(ny_ - 1, cell_y(yhi));
+    const Vec2 d = e.b - e.a;
+    for (int j = j0; j <= j1; ++j) {
+      const double yb0 = oy_ + j * h_, yb1 = yb0 + h_;
+      double t0 = 0.0, t1 = 1.0;
+      if (std::abs(d.y()) > 0.0) {
+        double ta = (yb0 - e.a.y()) / d.y(), tb = (yb1 - e.a.y()) / d.y();
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(0.0, ta);
+        t1 = std::min(1.0, tb);
+      }
+      const double xa = e.a.x() + t0 * d.x(), xb = e.a.x() + t1 * d.x();
+      const int i0 = std::max(0, cell_x(std::min(xa, xb)) - 1);
+      const int i1 = std::min(nx_ - 1, cell_x(std::max(xa, xb)) + 1);
+      for (int i = i0; i <= i1; ++i)
+        fn(static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i));
+    }
+  };
+  std::vector<int> count(ncell + 1, 0);
+  for (const Edge& e : edges_) for_cells(e, [&](std::size_t c) { ++count[c]; });
+  cell_begin_.assign(ncell + 1, 0);
+  for (std::size_t c = 0; c < ncell; ++c) cell_begin_[c + 1] = cell_begin_[c] + count[c];
+  cell_edges_.assign(static_cast<std::size_t>(cell_begin_[ncell]), 0);
+  std::vector<int> fill(cell_begin_.begin(), cell_begin_.end() - 1);
+  for (std::size_t k = 0; k < edges_.size(); ++k)
+    for_cells(edges_[k], [&](std::size_t c) {
+      cell_edges_[static_cast<std::size_t>(fill[c]++)] = static_cast<int>(k);
+    });
+  // inside flags of the cell centres, row by row
+  centre_inside_.assign(ncell, 0);
+  std::vector<int> stamp(edges_.size(), -1);
+  std::vector<double> xs;
+  for (int j = 0; j < ny_; ++j) {
+    const double yc = oy_ + (j + 0.5) * h_;
+    xs.clear();
+    for (int i = 0; i < nx_; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
+                            static_cast<std::size_t>(i);
+      for (int k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k) {
+        const int ei = cell_edges_[static_cast<std::size_t>(k)];
+        if (stamp[static_cast<std::size_t>(ei)] == j) continue;
+        stamp[static_cast<std::size_t>(ei)] = j;
+        const Edge& e = edges_[static_cast<std::size_t>(ei)];
+        if ((e.a.y() > yc) != (e.b.y() > yc))
+          xs.push_back(e.a.x() + (yc - e.a.y()) * (e.b.x() - e.a.x()) / (e.b.y() - e.a.y()));
+      }
+    }
+    std::sort(xs.begin(), xs.end());
+    std::size_t k = 0;
+    for (int i = 0; i < nx_; ++i) {
+      const double xc = ox_ + (i + 0.5) * h_;
+      while (k < xs.size() && xs[k] < xc) ++k;
+      centre_inside_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
+                     static_cast<std::size_t>(i)] = static_cast<unsigned char>(k & 1u);
+    }
+  }
+}
+
+bool StockIndex::inside(const Vec2& p) const {
+  if (nx_ == 0) return false;
+  const int i = cell_x(p.x()), j = cell_y(p.y());
+  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return false;
+  const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
+                        static_cast<std::size_t>(i);
+  const Vec2 C(ox_ + (i + 0.5) * h_, oy_ + (j + 0.5) * h_);
+  bool in = centre_inside_[c] != 0;
+  for (int k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k) {
+    const Edge& e = edges_[static_cast<std::size_t>(cell_edges_[static_cast<std::size_t>(k)])];
+    const bool s1 = orient(e.a, e.b, C) > 0.0, s2 = orient(e.a, e.b, p) > 0.0;
+    if (s1 == s2) continue;
+    const bool t1 = orient(C, p, e.a) > 0.0, t2 = orient(C, p, e.b) > 0.0;
+    if (t1 != t2) in = !in;
+  }
+  return in;
+}
+
+std::size_t StockIndex::memory_bytes() const {
+  return edges_.capacity() * sizeof(Edge) + cell_begin_.capacity() * sizeof(int) +
+         cell_edges_.capacity() * sizeof(int) + centre_inside_.capacity();
+}
+
+}  // namespace glassgrind::removal::detail

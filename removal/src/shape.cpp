@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The ground shape after the pass: deviation along the contour, corner tips
+// and corner angles, from the remaining stock rings.
+//
+// Undercut at a station p of the part contour is the length of the outward
+// normal ray from p that lies in remaining stock (summed over the stretches
+// it crosses, up to undercut_ray_mm). Overcut at p is how far the wheel
+// reached past p: max(0, R_T − distance from p to the recorded wheel path),
+// the path taken as its fitted line and arc pieces. The corner angle is fitted
+// in the frame of each adjacent edge: a least-squares line through the
+// undercut profile u(t), t = 5..30 mm from Q along the contour, tilts the edge
+// direction by atan(du/dt); the angle between the two tilted directions is the
+// ground corner angle (for straight edges this is exactly the angle between
+// lines fitted to the ground edge points).
+#include "common.hpp"
+
+#include <numeric>
+
+namespace glassgrind::removal::detail {
+
+namespace {
+/// Longest stretch of a normal ray searched for stock (mm).
+constexpr double undercut_ray_mm = 50.0;
+
+double tri_disc(const Vec2& A, const Vec2& B, double r) {
+  // signed area of triangle (0, A, B) ∩ disc(0, r)
+  const Vec2 d = B - A;
+  const double a = d.squaredNorm();
+  auto sector = [&](const Vec2& P, const Vec2& Q) {
+    return 0.5 * r * r * std::atan2(cross(P, Q), P.dot(Q));
+  };
+  if (a <= 0.0) return 0.0;
+  const double b = A.dot(d), c = A.squaredNorm() - r * r;
+  const double disc = b * b - a * c;
+  if (disc <= 0.0) return sector(A, B);
+  const double sq = std::sqrt(disc);
+  const double t1 = (-b - sq) / a, t2 = (-b + sq) / a;
+  if (t2 <= 0.0 || t1 >= 1.0) return sector(A, B);
+  const double u1 = std::max(0.0, t1), u2 = std::min(1.0, t2);
+  const Vec2 P = A + u1 * d, Q = A + u2 * d;
+  double s = 0.5 * cross(P, Q);
+  if (u1 > 0.0) s += sector(A, P);
+  if (u2 < 1.0) s += sector(Q, B);
+  return s;
+}
+}  // namespace
+
+double ring_disc_area(const Ring& ring, const Vec2& c, double r) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < ring.size(); ++i)
+    s += tri_disc(ring[i] - c, ring[(i + 1) % ring.size()] - c, r);
+  return s;
+}
+
+namespace {
+double ring_area(const Ring& r) {
+  if (r.size() < 3) return 0.0;
+  double a2 = 0.0;
+  const Vec2 o = r[0];
+  for (std::size_t i = 1; i + 1 < r.size(); ++i) a2 += cross(r[i] - o, r[i + 1] - o);
+  return 0.5 * a2;
+}
+
+struct Station {
+  double s;
+  Vec2 p, t, n;
+};
+
+/// Least-squares slope of y over x.
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  if (n < 2) return 0.0;
+  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(n);
+  const double my = std::accumulate(y.begin(), y.end(), 0.0) / static_cast<double>(n);
+  double sxx = 0.0, sxy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  return sxx > 0.0 ? sxy / sxx : 0.0;
+}
+}  // namespace
+
+FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, double removed_mm2,
+                         const std::vector<Sweep>& sweeps) {
+  FinalShape fs;
+  fs.initial_stock_mm2 = wp.stock_area;
+  fs.removed_mm2 = removed_mm2;
+  double rem = 0.0;
+  for (const Ring& r : remaining) rem += ring_area(r);
+  fs.remaining_mm2 = rem;
+  fs.conservation_error_rel =
+      std::abs(removed_mm2 + rem - wp.stock_area) / std::max(wp.stock_area, 1e-300);
+  fs.part_polygon = wp.part_ring;
+  fs.blank_polygon = wp.blank_ring;
+
+  // remaining stock edges (stock on the left) with a tree
+  std::vector<Edge> edges;
+  for (const Ring& r : remaining)
+    for (std::size_t i = 0; i < r.size(); ++i) edges.push_back({r[i], r[(i + 1) % r.size()]});
+  std::vector<Box> eb(edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    eb[i].add(edges[i].a);
+    eb[i].add(edges[i].b);
+  }
+  BoxTree etree;
+  etree.build(eb);
+  std::vector<Box> sb(sweeps.size());
+  for (std::size_t i = 0; i < sweeps.size(); ++i) sb[i] = sweeps[i].core_box().inflated(wp.R);
+  BoxTree stree;
+  stree.build(sb);
+
+  // stations along the contour
+  std::vector<Station> st;
+  double s0 = 0.0;
+  for (const Segment& seg : wp.part.segments) {
+    const double len = seg.length_mm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / deviation_spacing_mm)));
+    for (int i = 0; i < n; ++i) {
+      const double s = len * i / n;
+      const Vec2 t = seg.tangent_at(s);
+      st.push_back({s0 + s, seg.point_at(s), t, geometry::perp_right(t)});
+    }
+    s0 += len;
+  }
+  const double total_len = s0;
+
+  std::vector<std::pair<double, bool>> hits;
+  fs.deviation.reserve(st.size());
+  for (const Station& q : st) {
+    DeviationSample d;
+    d.s_mm = q.s;
+    d.p = q.p;
+    // undercut
+    const Vec2 end = q.p + undercut_ray_mm * q.n;
+    Box rb;
+    rb.add(q.p);
+    rb.add(end);
+    hits.clear();
+    etree.query([&](const Box& b) { return b.intersects(rb); },
+                [&](int i) {
+                  const Edge& e = edges[static_cast<std::size_t>(i)];
+                  const Vec2 ed = e.b - e.a;
+                  const double den = cross(q.n, ed);
+                  if (den == 0.0) return;
+                  const Vec2 w = e.a - q.p;
+                  const double lam = cross(w, ed) / den;  // along the ray
+                  const double mu = cross(w, q.n) / den;  // along the edge
+                  if (lam < -1e-12 || lam > undercut_ray_mm || mu < 0.0 || mu >= 1.0) return;
+                  hits.push_back({std::max(lam, 0.0), cross(ed, q.n) > 0.0});
+                });
+    std::sort(hits.begin(), hits.end());
+    double under = 0.0;
+    if (!hits.empty()) {
+      bool in = !hits.front().second;
+      double from = 0.0;
+      for (const auto& [lam, enter] : hits) {
+        if (in) under += lam - from;
+        in = enter;
+        from = lam;
+      }
+      if (in) under += undercut_ray_mm - from;
+    }
+    d.undercut_mm = under;
+    // overcut
+    double dmin = 1e300;
+    stree.query([&](const Box& b) { return b.contains(q.p); },
+                [&](int i) { dmin = std::min(dmin, sweeps[static_cast<std::size_t>(i)].core_distance(q.p)); });
+    d.overcut_mm = std::max(0.0, wp.R - dmin);
+    fs.max_undercut_mm = std::max(fs.max_undercut_mm, d.undercut_mm);
+    fs.max_overcut_mm = std::max(fs.max_overcut_mm, d.overcut_mm);
+    fs.deviation.push_back(d);
+  }
+  fs.remaining_rings = std::move(remaining);
+
+  // corners
+  for (const CornerTip& tip : wp.tips) {
+    CornerShape cs;
+    cs.id = tip.id;
+    cs.design_angle_rad = tip.design_angle_rad;
+    for (const Ring& r : fs.remaining_rings) {
+      Box b;
+      for (const Vec2& p : r) b.add(p);
+      if (box_min_dist(b, tip.q) > tip_radius_mm) continue;
+      cs.stock_near_tip_mm2 += ring_disc_area(r, tip.q, tip_radius_mm);
+    }
+    std::size_t iq = 0;
+    double best = 1e300;
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      const double dq = (st[i].p - tip.q).norm();
+      if (dq < best) {
+        best = dq;
+        iq = i;
+      }
+      if (dq <= tip_radius_mm)
+        cs.max_undercut_mm = std::max(cs.max_undercut_mm, fs.deviation[i].undercut_mm);
+    }
+    Vec2 in_dir = tip.in_dir, out_dir = tip.out_dir;
+    if (in_dir.norm() < 0.5 && !st.empty()) in_dir = st[(iq + st.size() - 1) % st.size()].t;
+    if (out_dir.norm() < 0.5 && !st.empty()) out_dir = st[iq].t;
+    in_dir.normalize();
+    out_dir.normalize();
+    std::vector<double> xi, yi, xo, yo;
+    const double sq_ = st.empty() ? 0.0 : st[iq].s;
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      double ds = st[i].s - sq_;
+      if (ds > total_len / 2) ds -= total_len;
+      if (ds < -total_len / 2) ds += total_len;
+      if (-ds >= angle_fit_from_mm && -ds <= angle_fit_to_mm) {
+        xi.push_back(-ds);
+        yi.push_back(fs.deviation[i].undercut_mm);
+      } else if (ds >= angle_fit_from_mm && ds <= angle_fit_to_mm) {
+        xo.push_back(ds);
+        yo.push_back(fs.deviation[i].undercut_mm);
+      }
+    }
+    const Vec2 nin = geometry::perp_right(in_dir), nout = geometry::perp_right(out_dir);
+    const Vec2 gin = (in_dir - slope(xi, yi) * nin).normalized();
+    const Vec2 gout = (out_dir + slope(xo, yo) * nout).normalized();
+    cs.angle_rad = geometry::pi - geometry::signed_angle(gin, gout);
+    cs.angle_error_rad = cs.angle_rad - cs.design_angle_rad;
+    fs.corners.push_back(cs);
+  }
+  return fs;
+}
+
+}  // namespace glassgrind::removal::detail

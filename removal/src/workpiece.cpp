@@ -1,0 +1,264 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The workpiece (part, blank, stock), spec validation, the per-cycle metrics
+// both engines share, and the engine factory.
+#include "common.hpp"
+#include "engines.hpp"
+
+#include <glassgrind/geometry/intersect.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace glassgrind::removal {
+
+using namespace detail;
+
+std::string_view to_string(EngineKind k) {
+  switch (k) {
+    case EngineKind::reference: return "reference";
+    case EngineKind::fast: return "fast";
+  }
+  return "unknown";
+}
+
+namespace {
+void require_positive(const char* name, double v, const char* what) {
+  if (!std::isfinite(v) || v <= 0.0)
+    throw Error(fmt::format("workpiece: {} must be a positive {}, got {}", name, what, v));
+}
+}  // namespace
+
+void WorkpieceSpec::validate() const {
+  if (part.segments.empty()) throw Error("workpiece: part has no segments: no contour to grind");
+  require_positive("stock_mm", stock_mm, "stock allowance d_c in mm");
+  require_positive("wheel_radius_mm", wheel_radius_mm, "wheel radius R_T in mm");
+  require_positive("chord_tolerance_mm", chord_tolerance_mm, "chord error in mm");
+  if (chord_tolerance_mm > 0.1)
+    throw Error(fmt::format(
+        "workpiece: chord_tolerance_mm must be at most 0.1 mm (the stock itself is that thin), got {}",
+        chord_tolerance_mm));
+  if (blank && blank->segments.empty()) throw Error("workpiece: blank has no segments");
+  for (std::size_t i = 0; i < tips.size(); ++i) {
+    const CornerTip& t = tips[i];
+    if (!std::isfinite(t.q.x()) || !std::isfinite(t.q.y()))
+      throw Error(fmt::format("workpiece: tips[{}].q is not finite", i));
+    if (!std::isfinite(t.design_angle_rad) || t.design_angle_rad <= 0.0 ||
+        t.design_angle_rad >= geometry::pi)
+      throw Error(fmt::format("workpiece: tips[{}].design_angle_rad must lie in (0, π), got {}", i,
+                              t.design_angle_rad));
+  }
+}
+
+namespace detail {
+
+namespace {
+Segment offset_segment(const Segment& s, double d) {
+  if (s.is_line()) {
+    const Vec2 n = geometry::perp_right(s.start_tangent()) * d;
+    return Segment::line(s.start + n, s.end + n);
+  }
+  // CCW arc of a CCW contour: the centre is inside, the offset grows
+  const double r = s.ccw() ? s.radius_mm + d : s.radius_mm - d;
+  if (r <= geometry::length_tolerance_mm)
+    throw Error(fmt::format("workpiece: a concave arc of radius {:.4f} mm is smaller than the stock "
+                            "allowance {:.4f} mm: no mitred blank exists",
+                            s.radius_mm, d));
+  return Segment::arc(s.center, r, s.start_angle_rad, s.sweep_rad);
+}
+
+std::vector<Vec2> supporting_intersections(const Segment& a, const Segment& b) {
+  if (a.is_line() && b.is_line()) {
+    if (auto p = geometry::intersect_lines(a.start, a.end - a.start, b.start, b.end - b.start))
+      return {*p};
+    return {};
+  }
+  if (a.is_line() != b.is_line()) {
+    const Segment& l = a.is_line() ? a : b;
+    const Segment& c = a.is_line() ? b : a;
+    return geometry::intersect_line_circle(l.start, l.end - l.start, c.center, c.radius_mm);
+  }
+  return geometry::intersect_circles(a.center, a.radius_mm, b.center, b.radius_mm);
+}
+}  // namespace
+
+geometry::Contour dilate_mitred(const geometry::Contour& part, double d) {
+  const std::size_t n = part.segments.size();
+  std::vector<Segment> off(n);
+  for (std::size_t i = 0; i < n; ++i) off[i] = offset_segment(part.segments[i], d);
+  // joint[i] joins off[i] and off[i+1]
+  std::vector<Vec2> joint(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Segment& a = off[i];
+    const Segment& b = off[(i + 1) % n];
+    if ((a.end - b.start).norm() <= 1e-12) {
+      joint[i] = 0.5 * (a.end + b.start);
+      continue;
+    }
+    const Vec2 near = 0.5 * (a.end + b.start);
+    const auto pts = supporting_intersections(a, b);
+    if (pts.empty()) {
+      joint[i] = near;  // tangent within rounding
+      continue;
+    }
+    Vec2 best = pts[0];
+    for (const Vec2& p : pts)
+      if ((p - near).norm() < (best - near).norm()) best = p;
+    joint[i] = best;
+  }
+  geometry::Contour blank;
+  blank.source = part.source.empty() ? std::string("<blank>") : part.source;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& p0 = joint[(i + n - 1) % n];
+    const Vec2& p1 = joint[i];
+    const Segment& o = off[i];
+    if (o.is_line()) {
+      blank.segments.push_back(Segment::line(p0, p1));
+    } else {
+      blank.segments.push_back(Segment::arc_through(p0, p1, o.center, o.ccw()));
+    }
+  }
+  geometry::validate_closed(blank);
+  return blank;
+}
+
+namespace {
+Box segment_box(const Segment& s) {
+  Box b;
+  b.add(s.start);
+  b.add(s.end);
+  if (s.is_arc()) {
+    for (const Vec2& p : geometry::polygonize(s, s.radius_mm * 1e-3)) b.add(p);
+    b = b.inflated(s.radius_mm * 1e-3 + 1e-9);
+  }
+  return b;
+}
+
+bool point_in_ring(const Ring& ring, const Vec2& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+    const Vec2& a = ring[i];
+    const Vec2& b = ring[j];
+    if ((a.y() > p.y()) != (b.y() > p.y())) {
+      const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (x > p.x()) in = !in;
+    }
+  }
+  return in;
+}
+}  // namespace
+
+Workpiece build_workpiece(const WorkpieceSpec& spec) {
+  spec.validate();
+  Workpiece wp;
+  wp.R = spec.wheel_radius_mm;
+  wp.chord_mm = spec.chord_tolerance_mm;
+  wp.part = spec.part;
+  geometry::validate_closed(wp.part);
+  if (!wp.part.is_ccw()) wp.part = wp.part.reversed();
+  geometry::Contour blank;
+  if (spec.blank) {
+    blank = *spec.blank;
+    geometry::validate_closed(blank);
+    if (!blank.is_ccw()) blank = blank.reversed();
+  } else {
+    blank = dilate_mitred(wp.part, spec.stock_mm);
+  }
+  wp.part_ring = geometry::polygonize(wp.part, wp.chord_mm);
+  wp.blank_ring = geometry::polygonize(blank, wp.chord_mm);
+  try {
+    ExactRegion part = ExactRegion::polygon(wp.part_ring);
+    ExactRegion blank_r = ExactRegion::polygon(wp.blank_ring);
+    ExactRegion outside = part;
+    outside.difference(blank_r);
+    if (!outside.empty())
+      throw Error(fmt::format("workpiece: the blank does not contain the part: {:.6f} mm² of the "
+                              "part lies outside it",
+                              outside.area()),
+                  {spec.blank ? spec.blank->source : std::string(), 0, 0});
+    wp.stock = blank_r;
+    wp.stock.difference(part);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(std::string("workpiece: ") + e.what());
+  }
+  wp.stock_rings = wp.stock.rings();
+  wp.stock_area = wp.stock.area();
+  if (!(wp.stock_area > 0.0)) throw Error("workpiece: the blank leaves no stock around the part");
+  wp.tips = spec.tips;
+  for (const auto& s : wp.part.segments) wp.part_boxes.push_back(segment_box(s));
+  wp.part_tree.build(wp.part_boxes);
+  return wp;
+}
+
+void CycleGeometry::fill(const Vec2& c, CycleMetrics& m) {
+  const Workpiece& wp = *wp_;
+  // nearest tip
+  m.nearest_tip = -1;
+  m.tip_distance_mm = std::numeric_limits<double>::quiet_NaN();
+  m.tip_clearance_mm = std::numeric_limits<double>::quiet_NaN();
+  double best = 1e300;
+  for (std::size_t i = 0; i < wp.tips.size(); ++i) {
+    const double d = (c - wp.tips[i].q).norm();
+    if (d < best) {
+      best = d;
+      m.nearest_tip = static_cast<int>(i);
+    }
+  }
+  if (m.nearest_tip >= 0) {
+    m.tip_distance_mm = best;
+    m.tip_clearance_mm = best - wp.R;
+  }
+  // overcut: distance to the exact part contour, from a candidate list kept
+  // for the neighbourhood of a reference point
+  constexpr double mu = 2.0;
+  if ((c - ref_).norm() > mu) {
+    ref_ = c;
+    reach_ = wp.R + 2.0 * mu;
+    near_.clear();
+    wp.part_tree.query([&](const Box& b) { return box_min_dist(b, c) <= reach_; },
+                       [&](int i) { near_.push_back(i); });
+  }
+  double d = 1e300;
+  for (int i : near_) d = std::min(d, wp.part.segments[static_cast<std::size_t>(i)].distance_to(c));
+  m.overcut_mm = 0.0;
+  if (d < wp.R) {
+    m.overcut_mm = wp.R - d;
+    if (point_in_ring(wp.part_ring, c)) m.overcut_mm = wp.R + d;
+  } else if (near_.empty() && point_in_ring(wp.part_ring, c)) {
+    m.overcut_mm = wp.R + reach_ - mu;
+  }
+}
+
+void rethrow_at_cycle(long cycle, const Vec2& c, const std::exception& e) {
+  const auto* err = dynamic_cast<const Error*>(&e);
+  const std::string msg = err ? err->message() : std::string(e.what());
+  throw Error(fmt::format("removal failed at cycle {} with the wheel centre at ({:.4f}, {:.4f}): {}",
+                          cycle, c.x(), c.y(), msg));
+}
+
+}  // namespace detail
+
+geometry::Contour default_blank(const geometry::Contour& part, double stock_mm) {
+  if (!std::isfinite(stock_mm) || stock_mm <= 0.0)
+    throw Error(fmt::format("default_blank: stock_mm must be positive, got {}", stock_mm));
+  geometry::Contour p = part;
+  geometry::validate_closed(p);
+  if (!p.is_ccw()) p = p.reversed();
+  return detail::dilate_mitred(p, stock_mm);
+}
+
+std::unique_ptr<Engine> make_engine(EngineKind kind, const WorkpieceSpec& spec) {
+  try {
+    Workpiece wp = build_workpiece(spec);
+    if (kind == EngineKind::reference) return detail::make_reference_engine(std::move(wp));
+    return detail::make_fast_engine(std::move(wp));
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(std::string("workpiece: ") + e.what());
+  }
+}
+
+}  // namespace glassgrind::removal
