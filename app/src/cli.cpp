@@ -204,16 +204,7 @@ int run_cli(int argc, char** argv) {
     planner::PlanParams p;
     corner_opts.apply(p, true);
     p.validate();
-    planner::FourArcInput in;
-    in.phi_rad = geometry::deg_to_rad(phi_deg);
-    in.wheel_radius_mm = p.wheel.radius_mm;
-    in.depth_mm = p.process.depth_mm;
-    in.v_max_mm_per_s = p.machine.v_max_mm_per_s;
-    in.accel_x_mm_per_s2 = p.machine.accel_x_mm_per_s2;
-    in.accel_y_mm_per_s2 = p.machine.accel_y_mm_per_s2;
-    in.path_accel_mm_per_s2 = p.path_accel_mm_per_s2();
-    in.fallback_theta1_fraction = p.planner.fallback_theta1_fraction;
-    const auto s = planner::solve_four_arc(in);
+    const auto s = planner::solve_four_arc(planner::four_arc_input(p, geometry::deg_to_rad(phi_deg)));
     auto pt = [](const geometry::Vec2& v) { return fmt::format("({:10.5f}, {:10.5f})", v.x(), v.y()); };
     std::cout << fmt::format(
         "corner phi = {:.4f} deg (interior angle {:.4f} deg), R_T = {} mm, d_c = {} mm\n"

@@ -27,6 +27,19 @@ void require_positive(double v, const char* name) {
 }
 }  // namespace
 
+FourArcInput four_arc_input(const PlanParams& p, double phi_rad) {
+  FourArcInput in;
+  in.phi_rad = phi_rad;
+  in.wheel_radius_mm = p.wheel.radius_mm;
+  in.depth_mm = p.process.depth_mm;
+  in.v_max_mm_per_s = p.machine.v_max_mm_per_s;
+  in.accel_x_mm_per_s2 = p.machine.accel_x_mm_per_s2;
+  in.accel_y_mm_per_s2 = p.machine.accel_y_mm_per_s2;
+  in.path_accel_mm_per_s2 = p.path_accel_mm_per_s2();
+  in.fallback_theta1_fraction = p.planner.fallback_theta1_fraction;
+  return in;
+}
+
 double four_arc_big_r(double t1, double phi, double rt, double d) {
   const double num = rt * (std::sin(t1) - std::cos(phi)) + (rt + d) * std::cos(t1 + phi);
   const double den = std::sin(t1) - std::cos(phi) + std::cos(t1 + phi);

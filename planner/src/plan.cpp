@@ -161,15 +161,7 @@ struct Builder {
   }
 
   void add_four_arc(const Joint& j, const Vec2& a_pt, const Vec2& e_pt) {
-    FourArcInput in;
-    in.phi_rad = j.phi_rad;
-    in.wheel_radius_mm = p.wheel.radius_mm;
-    in.depth_mm = p.process.depth_mm;
-    in.v_max_mm_per_s = p.machine.v_max_mm_per_s;
-    in.accel_x_mm_per_s2 = p.machine.accel_x_mm_per_s2;
-    in.accel_y_mm_per_s2 = p.machine.accel_y_mm_per_s2;
-    in.path_accel_mm_per_s2 = p.path_accel_mm_per_s2();
-    in.fallback_theta1_fraction = p.planner.fallback_theta1_fraction;
+    const FourArcInput in = four_arc_input(p, j.phi_rad);
     const std::optional<FourArcSolution> solved = try_solve_four_arc(in);
     if (!solved || (solved->fallback && solved->small_r_mm < min_fallback_radius_ratio * in.wheel_radius_mm)) {
       // nearly tangent: the extra depth at the tip, d − d_c, is tiny there

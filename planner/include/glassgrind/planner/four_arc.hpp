@@ -5,6 +5,7 @@
 // lies on the x axis with the glass below; the wheel moves in −x at A and the
 // arcs turn counter-clockwise. Outward bisector b = (−cos φ, sin φ).
 #include <glassgrind/geometry/vec.hpp>
+#include <glassgrind/planner/params.hpp>
 
 #include <optional>
 #include <string>
@@ -45,6 +46,10 @@ struct FourArcSolution {
   double length_ab_mm() const { return big_r_mm * theta1_rad; }
   double length_bc_mm() const { return small_r_mm * theta2_rad; }
 };
+
+/// The inputs of a corner of half angle phi_rad under the given parameters
+/// (path acceleration by params.planner.accel_model).
+FourArcInput four_arc_input(const PlanParams& params, double phi_rad);
 
 /// R as a function of θ1 (eq 13); d is eq 2's d = d_c / sin φ.
 double four_arc_big_r(double theta1_rad, double phi_rad, double wheel_radius_mm, double d_mm);
