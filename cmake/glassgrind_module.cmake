@@ -6,9 +6,12 @@ add_library(glassgrind::warnings ALIAS glassgrind_warnings)
 target_compile_options(glassgrind_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${GLASSGRIND_WERROR}>:-Werror>)
 if(GLASSGRIND_SANITIZE)
-  target_compile_options(glassgrind_warnings INTERFACE
-    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_link_options(glassgrind_warnings INTERFACE -fsanitize=address,undefined)
+  # Directory-wide, not on glassgrind::warnings: this file is included from
+  # the top level before any target is made, so every translation unit is
+  # instrumented, the Catch2 main (which does not link the warnings) included.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # glassgrind_module(<name> [PUBLIC deps...] [PRIVATE deps...])
