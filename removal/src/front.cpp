@@ -136,8 +136,9 @@ void FrontSolver::add_clipped(const Elem& e, const Vec2& ck, double rin, double 
   const double D = dc.norm();
   const double r = e.r;
   if (std::abs(D - r) > rout || D + r < rin) return;  // the circle misses the annulus
-  if (std::abs(D - r) >= safe_in_ && D + r <= safe_out_) {
-    // wholly inside the annulus the stock candidates cover: no need to clip
+  if (std::abs(D - r) >= rin && D + r <= rout) {
+    // wholly inside this cycle's annulus: no need to clip (the wider
+    // candidate ring is not enough: material outside [rin, rout] was lost)
     push(e.ua, e.ub);
     return;
   }

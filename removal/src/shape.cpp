@@ -151,15 +151,19 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
                 });
     std::sort(hits.begin(), hits.end());
     double under = 0.0;
-    if (!hits.empty()) {
-      bool in = !hits.front().second;
-      double from = 0.0;
-      for (const auto& [lam, enter] : hits) {
-        if (in) under += lam - from;
-        in = enter;
-        from = lam;
+    // Winding counted back from the far end of the ray, which is always
+    // outside stock: zero-area rings put an enter and an exit at the same
+    // place, and counting forwards from the first crossing then started the
+    // ray inside stock (a 50 mm "undercut").
+    {
+      int w = 0;
+      double to = undercut_ray_mm;
+      for (auto it = hits.rbegin(); it != hits.rend(); ++it) {
+        if (w > 0) under += to - it->first;
+        w += it->second ? -1 : 1;
+        to = it->first;
       }
-      if (in) under += undercut_ray_mm - from;
+      if (w > 0) under += to;
     }
     d.undercut_mm = under;
     // overcut
