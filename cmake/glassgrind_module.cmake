@@ -26,4 +26,11 @@ function(glassgrind_module name)
     PUBLIC ${ARG_PUBLIC}
     PRIVATE glassgrind::warnings ${ARG_PRIVATE})
   set_target_properties(glassgrind_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(GLASSGRIND_SANITIZE AND "CGAL::CGAL" IN_LIST ARG_PRIVATE)
+    # CGAL's arrangement iterators (under every Polygon_set_2 Boolean)
+    # static_cast DCEL records to the Arrangement's derived handle types,
+    # which UBSan's vptr check reports as a bad downcast (CGAL issues #5241,
+    # #9140). Every other UBSan check stays on here.
+    target_compile_options(glassgrind_${name} PRIVATE -fno-sanitize=vptr)
+  endif()
 endfunction()

@@ -8,7 +8,10 @@
 #   scripts/sanitize.sh [CMAKE_ARGS...]
 #
 # Environment:
-#   JOBS=N   build and test jobs (default: the number of cores)
+#   JOBS=N                 build and test jobs (default: the number of cores)
+#   SANITIZE_EXCLUDE=REGEX tests to leave out (ctest -E), e.g. 'random parts [257]'
+#                          to keep one of the four 250-part random shards: the
+#                          random parts are ~80 % of the test time under ASan
 #
 # A sanitizer report (memory error, leak, undefined behaviour) aborts the test
 # that hit it, so the job exits non-zero on any finding; the report is in the
@@ -32,7 +35,9 @@ echo "sanitize: build ok in $(( built - start )) s (log in $log)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 status=0
-ctest --test-dir build-asan --output-on-failure -LE scenario -j "$jobs" || status=$?
+exclude=()
+[ -z "${SANITIZE_EXCLUDE:-}" ] || exclude=(-E "$SANITIZE_EXCLUDE")
+ctest --test-dir build-asan --output-on-failure -LE scenario -j "$jobs" "${exclude[@]}" || status=$?
 echo "sanitize: tests $( [ $status -eq 0 ] && echo clean || echo FAILED ) in $(( $(date +%s) - built )) s;" \
   "total $(( $(date +%s) - start )) s"
 exit $status
