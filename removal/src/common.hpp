@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -237,13 +238,22 @@ struct Workpiece {
   geometry::Contour part;   ///< CCW
   Ring part_ring;           ///< CCW polygon of the part
   Ring blank_ring;          ///< CCW polygon of the blank
-  ExactRegion stock;        ///< blank − part, exact
-  std::vector<Ring> stock_rings;  ///< the same in doubles
+  std::vector<Ring> stock_rings;  ///< blank − part: outer rings CCW, holes CW
   double stock_area = 0.0;
+  /// blank − part, exact. Built by the constructor only when the part and
+  /// blank boundaries touch (then Booleans are needed to find it at all),
+  /// otherwise from stock_rings on first use: the fast engine needs it only
+  /// for the tiles at finish() that it cannot prove empty.
+  const ExactRegion& stock() const;
+  mutable std::shared_ptr<const ExactRegion> stock_exact;
   std::vector<CornerTip> tips;
   BoxTree part_tree;        ///< over part.segments
   std::vector<Box> part_boxes;
 };
+
+/// True if no edge of ring a comes within ~1e-9 of the coordinates' scale of
+/// an edge of ring b (so the rings neither cross nor touch).
+bool rings_apart(const Ring& a, const Ring& b);
 
 /// Validates the spec and builds the workpiece. Throws Error.
 Workpiece build_workpiece(const WorkpieceSpec& spec);
@@ -263,6 +273,12 @@ class CycleGeometry {
   Vec2 ref_ = Vec2(1e300, 1e300);
   std::vector<int> near_;  ///< part segments within reach of ref_
   double reach_ = 0.0;
+  /// A point known to be inside the part or not, and its distance to the
+  /// part's boundary: every point closer to it than that is on the same side.
+  Vec2 side_ref_ = Vec2(1e300, 1e300);
+  double side_radius_ = -1.0;
+  bool side_inside_ = false;
+  bool inside_part(const Vec2& c, double dist);
 };
 
 /// The wheel path as a sequence of pieces (lines and arcs fitted to the
@@ -310,6 +326,9 @@ class PathRecorder {
 /// Measures the ground shape from the remaining stock rings.
 FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, double removed_mm2,
                          const std::vector<Sweep>& path_sweeps);
+
+/// Signed area of a polygon ring (positive when CCW), shoelace in doubles.
+double ring_area(const Ring& r);
 
 /// Area of polygon ring ∩ disc(c, r) (signed by the ring's orientation).
 double ring_disc_area(const Ring& ring, const Vec2& c, double r);

@@ -329,7 +329,7 @@ class FastEngine final : public Engine {
         }
         if (!covered && covered_by_union(near, sweeps, tb, bound)) covered = true;
         if (covered) continue;
-        ExactRegion reg = ExactRegion::intersection_of(wp_.stock, ExactRegion::box(tb));
+        ExactRegion reg = ExactRegion::intersection_of(wp_.stock(), ExactRegion::box(tb));
         if (reg.empty()) continue;
         for (int s : near)
           for (const Ring& poly : sweeps[static_cast<std::size_t>(s)].polygons(finish_chord_mm, tb.inflated(0.01))) {

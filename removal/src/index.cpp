@@ -78,19 +78,28 @@ void StockIndex::build(const std::vector<Ring>& rings) {
   centre_inside_.clear();
   if (edges_.empty()) return;
   const double w = bbox_.x1 - bbox_.x0, hgt = bbox_.y1 - bbox_.y0;
-  h_ = std::max(1.0, std::sqrt(std::max(w * hgt, 1.0) / 4e6));
+  // The stock is a thin band, so most cells of the box are empty: size the
+  // grid by the edge count (~16 cells per edge, at most 4 M cells), not by
+  // the box. Every zeroed page costs a page fault, and at one cell per mm²
+  // a 1.3 × 1.5 m panel took 60 ms to index.
+  const double cells = std::min(4e6, 16.0 * static_cast<double>(edges_.size()) + 4096.0);
+  h_ = std::max(0.25, std::sqrt(std::max(w * hgt, 1.0) / cells));
   ox_ = bbox_.x0 - h_;
   oy_ = bbox_.y0 - h_;
   nx_ = static_cast<int>(std::ceil(w / h_)) + 3;
   ny_ = static_cast<int>(std::ceil(hgt / h_)) + 3;
   const std::size_t ncell = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   // register each edge in the cells it passes, row by row
+  // a margin far above rounding, so an edge within it of a cell's side is
+  // registered on both sides
+  const double pad = 1e-7 * h_ + 1e-12 * std::max({std::abs(ox_), std::abs(oy_), std::abs(bbox_.x1),
+                                                    std::abs(bbox_.y1)});
   auto for_cells = [&](const Edge& e, auto&& fn) {
     const double ylo = std::min(e.a.y(), e.b.y()), yhi = std::max(e.a.y(), e.b.y());
-    const int j0 = std::max(0, cell_y(ylo)), j1 = std::min(ny_ - 1, cell_y(yhi));
+    const int j0 = std::max(0, cell_y(ylo - pad)), j1 = std::min(ny_ - 1, cell_y(yhi + pad));
     const Vec2 d = e.b - e.a;
     for (int j = j0; j <= j1; ++j) {
-      const double yb0 = oy_ + j * h_, yb1 = yb0 + h_;
+      const double yb0 = oy_ + j * h_ - pad, yb1 = oy_ + (j + 1) * h_ + pad;
       double t0 = 0.0, t1 = 1.0;
       if (std::abs(d.y()) > 0.0) {
         double ta = (yb0 - e.a.y()) / d.y(), tb = (yb1 - e.a.y()) / d.y();
@@ -99,8 +108,8 @@ void StockIndex::build(const std::vector<Ring>& rings) {
         t1 = std::min(1.0, tb);
       }
       const double xa = e.a.x() + t0 * d.x(), xb = e.a.x() + t1 * d.x();
-      const int i0 = std::max(0, cell_x(std::min(xa, xb)) - 1);
-      const int i1 = std::min(nx_ - 1, cell_x(std::max(xa, xb)) + 1);
+      const int i0 = std::max(0, cell_x(std::min(xa, xb) - pad));
+      const int i1 = std::min(nx_ - 1, cell_x(std::max(xa, xb) + pad));
       for (int i = i0; i <= i1; ++i)
         fn(static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i));
     }

@@ -48,7 +48,7 @@ struct Tile {
 class ReferenceEngine final : public Engine {
  public:
   explicit ReferenceEngine(Workpiece wp) : wp_(std::move(wp)), geo_(wp_) {
-    const Box b = wp_.stock.bbox();
+    const Box b = wp_.stock().bbox();
     ox_ = b.x0 - 1e-3;
     oy_ = b.y0 - 1e-3;
     nx_ = static_cast<int>(std::ceil((b.x1 - ox_) / tile_mm)) + 1;
@@ -56,7 +56,7 @@ class ReferenceEngine final : public Engine {
     tiles_.resize(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_));
     int size = 1;
     while (size < std::max(nx_, ny_)) size *= 2;
-    build(wp_.stock, 0, 0, size);
+    build(wp_.stock(), 0, 0, size);
   }
 
   CycleMetrics step(const Vec2& c, const Vec2& /*v*/, double /*dt_s*/) override {

@@ -52,7 +52,6 @@ double ring_disc_area(const Ring& ring, const Vec2& c, double r) {
   return s;
 }
 
-namespace {
 double ring_area(const Ring& r) {
   if (r.size() < 3) return 0.0;
   double a2 = 0.0;
@@ -61,6 +60,7 @@ double ring_area(const Ring& r) {
   return 0.5 * a2;
 }
 
+namespace {
 struct Station {
   double s;
   Vec2 p, t, n;

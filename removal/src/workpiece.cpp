@@ -146,7 +146,52 @@ bool point_in_ring(const Ring& ring, const Vec2& p) {
   }
   return in;
 }
+
+/// Distance between segments a0–a1 and b0–b1 (0 when they cross).
+double segment_distance(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1) {
+  const double o1 = cross(a1 - a0, b0 - a0), o2 = cross(a1 - a0, b1 - a0);
+  const double o3 = cross(b1 - b0, a0 - b0), o4 = cross(b1 - b0, a1 - b0);
+  if (((o1 > 0.0) != (o2 > 0.0)) && ((o3 > 0.0) != (o4 > 0.0))) return 0.0;
+  return std::min({dist_to_segment(a0, b0, b1), dist_to_segment(a1, b0, b1), dist_to_segment(b0, a0, a1),
+                   dist_to_segment(b1, a0, a1)});
+}
 }  // namespace
+
+bool rings_apart(const Ring& a, const Ring& b) {
+  if (a.size() < 3 || b.size() < 3) return false;
+  double scale = 1.0;
+  for (const Ring* r : {&a, &b})
+    for (const Vec2& p : *r) scale = std::max({scale, std::abs(p.x()), std::abs(p.y())});
+  // far above the rounding of the tests below (~1e-16 scale), far below any
+  // stock worth simulating
+  const double gap = 1e-9 * scale;
+  std::vector<Box> boxes(b.size());
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    boxes[i].add(b[i]);
+    boxes[i].add(b[(i + 1) % b.size()]);
+    boxes[i] = boxes[i].inflated(gap);
+  }
+  BoxTree tree;
+  tree.build(boxes);
+  bool apart = true;
+  for (std::size_t i = 0; i < a.size() && apart; ++i) {
+    const Vec2& p = a[i];
+    const Vec2& q = a[(i + 1) % a.size()];
+    Box eb;
+    eb.add(p);
+    eb.add(q);
+    tree.query([&](const Box& bx) { return apart && bx.intersects(eb); }, [&](int j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      if (segment_distance(p, q, b[k], b[(k + 1) % b.size()]) <= gap) apart = false;
+    });
+  }
+  return apart;
+}
+
+const ExactRegion& Workpiece::stock() const {
+  if (!stock_exact) stock_exact = std::make_shared<const ExactRegion>(ExactRegion::from_rings(stock_rings));
+  return *stock_exact;
+}
 
 Workpiece build_workpiece(const WorkpieceSpec& spec) {
   spec.validate();
@@ -166,25 +211,42 @@ Workpiece build_workpiece(const WorkpieceSpec& spec) {
   }
   wp.part_ring = geometry::polygonize(wp.part, wp.chord_mm);
   wp.blank_ring = geometry::polygonize(blank, wp.chord_mm);
-  try {
-    ExactRegion part = ExactRegion::polygon(wp.part_ring);
-    ExactRegion blank_r = ExactRegion::polygon(wp.blank_ring);
-    ExactRegion outside = part;
-    outside.difference(blank_r);
-    if (!outside.empty())
+  const std::string blank_source = spec.blank ? spec.blank->source : std::string();
+  if (rings_apart(wp.part_ring, wp.blank_ring)) {
+    // the usual case: the boundaries keep apart, so the stock is the blank
+    // with the part as its hole, and no Boolean operation is needed (the
+    // exact region is built from these rings only if an engine asks for it)
+    const double a_part = ring_area(wp.part_ring), a_blank = ring_area(wp.blank_ring);
+    if (!point_in_ring(wp.blank_ring, wp.part_ring.front()))
       throw Error(fmt::format("workpiece: the blank does not contain the part: {:.6f} mm² of the "
                               "part lies outside it",
-                              outside.area()),
-                  {spec.blank ? spec.blank->source : std::string(), 0, 0});
-    wp.stock = blank_r;
-    wp.stock.difference(part);
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw Error(std::string("workpiece: ") + e.what());
+                              point_in_ring(wp.part_ring, wp.blank_ring.front()) ? a_part - a_blank : a_part),
+                  {blank_source, 0, 0});
+    Ring hole(wp.part_ring.rbegin(), wp.part_ring.rend());
+    wp.stock_rings = {wp.blank_ring, std::move(hole)};
+    wp.stock_area = a_blank - a_part;
+  } else {
+    // the boundaries touch or cross: exact Booleans decide
+    try {
+      ExactRegion part = ExactRegion::polygon(wp.part_ring);
+      ExactRegion blank_r = ExactRegion::polygon(wp.blank_ring);
+      ExactRegion outside = part;
+      outside.difference(blank_r);
+      if (!outside.empty())
+        throw Error(fmt::format("workpiece: the blank does not contain the part: {:.6f} mm² of the "
+                                "part lies outside it",
+                                outside.area()),
+                    {blank_source, 0, 0});
+      blank_r.difference(part);
+      wp.stock_rings = blank_r.rings();
+      wp.stock_area = blank_r.area();
+      wp.stock_exact = std::make_shared<const ExactRegion>(std::move(blank_r));
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw Error(std::string("workpiece: ") + e.what());
+    }
   }
-  wp.stock_rings = wp.stock.rings();
-  wp.stock_area = wp.stock.area();
   if (!(wp.stock_area > 0.0)) throw Error("workpiece: the blank leaves no stock around the part");
   wp.tips = spec.tips;
   for (const auto& s : wp.part.segments) wp.part_boxes.push_back(segment_box(s));
@@ -225,10 +287,20 @@ void CycleGeometry::fill(const Vec2& c, CycleMetrics& m) {
   m.overcut_mm = 0.0;
   if (d < wp.R) {
     m.overcut_mm = wp.R - d;
-    if (point_in_ring(wp.part_ring, c)) m.overcut_mm = wp.R + d;
+    if (inside_part(c, d)) m.overcut_mm = wp.R + d;
   } else if (near_.empty() && point_in_ring(wp.part_ring, c)) {
     m.overcut_mm = wp.R + reach_ - mu;
   }
+}
+
+bool CycleGeometry::inside_part(const Vec2& c, double dist) {
+  // the wheel runs ~R_T from the part, so one ring test serves ~R_T of travel
+  if ((c - side_ref_).norm() < side_radius_) return side_inside_;
+  side_inside_ = point_in_ring(wp_->part_ring, c);
+  side_ref_ = c;
+  // the polygon is within the chord tolerance of the exact contour
+  side_radius_ = dist - 2.0 * wp_->chord_mm;
+  return side_inside_;
 }
 
 void rethrow_at_cycle(long cycle, const Vec2& c, const std::exception& e) {

@@ -69,6 +69,17 @@ CornerRemoval corner_removal(const planner::ToolPath& path, const planner::Corne
 }
 }  // namespace
 
+removal::WorkpieceSpec workpiece_spec(const planner::ToolPath& path,
+                                      const std::optional<geometry::Contour>& blank) {
+  removal::WorkpieceSpec spec;
+  spec.part = path.part;
+  spec.blank = blank;
+  spec.stock_mm = path.params.process.depth_mm;
+  spec.wheel_radius_mm = path.params.wheel.radius_mm;
+  spec.tips = tips_of(path);
+  return spec;
+}
+
 RunResult run(const planner::ToolPath& path, const RunOptions& options) {
   RunResult r;
   r.path = path;
@@ -76,13 +87,7 @@ RunResult run(const planner::ToolPath& path, const RunOptions& options) {
   r.kinematics = check_kinematics(path, r.samples);
   if (!options.with_removal) return r;
 
-  removal::WorkpieceSpec spec;
-  spec.part = path.part;
-  spec.blank = options.blank;
-  spec.stock_mm = path.params.process.depth_mm;
-  spec.wheel_radius_mm = path.params.wheel.radius_mm;
-  spec.tips = tips_of(path);
-  const auto engine = removal::make_engine(options.engine, spec);
+  const auto engine = removal::make_engine(options.engine, workpiece_spec(path, options.blank));
 
   const Samples& s = r.samples;
   const double period = path.params.machine.period_s;

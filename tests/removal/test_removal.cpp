@@ -444,6 +444,23 @@ TEST_CASE("a given blank with an irregular edge is used as is", "[removal][workp
   CHECK(s.initial_stock_mm2 == Approx(std::abs(spec.blank->signed_area_mm2()) - 5000.0).epsilon(1e-9));
 }
 
+TEST_CASE("a blank touching the part gives the same stock as one apart from it", "[removal][workpiece]") {
+  // touching: the boundaries share the part's bottom edge, so the stock is
+  // found by exact Booleans; apart: the blank with the part as its hole
+  WorkpieceSpec touch = spec_for(rectangle(100, 50));
+  touch.blank = polygon({{0, 0}, {100, 0}, {100.5, 50.5}, {-0.5, 50.5}});
+  WorkpieceSpec apart = spec_for(rectangle(100, 50));
+  apart.blank = polygon({{-1e-3, -1e-3}, {100 + 1e-3, -1e-3}, {100.5, 50.5}, {-0.5, 50.5}});
+  for (EngineKind kind : {EngineKind::fast, EngineKind::reference}) {
+    const FinalShape t = make_engine(kind, touch)->finish();
+    const FinalShape a = make_engine(kind, apart)->finish();
+    CHECK(t.initial_stock_mm2 == Approx(std::abs(touch.blank->signed_area_mm2()) - 5000.0).epsilon(1e-12));
+    CHECK(a.initial_stock_mm2 == Approx(std::abs(apart.blank->signed_area_mm2()) - 5000.0).epsilon(1e-12));
+    CHECK(t.remaining_mm2 == Approx(t.initial_stock_mm2).epsilon(1e-12));
+    CHECK(a.remaining_mm2 == Approx(a.initial_stock_mm2).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("bad input is rejected with an error naming the parameter", "[removal][errors]") {
   WorkpieceSpec spec = spec_for(rectangle(100, 50));
   SECTION("wheel radius") {
@@ -459,8 +476,18 @@ TEST_CASE("bad input is rejected with an error naming the parameter", "[removal]
     REQUIRE_THROWS_WITH(spec.validate(), Catch::Contains("chord_tolerance_mm"));
   }
   SECTION("a blank that does not contain the part") {
+    // crossing boundaries (decided by the exact Booleans)
     spec.blank = rectangle(90, 50);
     REQUIRE_THROWS_WITH(make_engine(EngineKind::fast, spec), Catch::Contains("does not contain the part"));
+  }
+  SECTION("a blank apart from the part, beside it or inside it, names the area outside") {
+    // boundaries apart: decided without Booleans
+    spec.blank = polygon({{200, 0}, {300, 0}, {300, 50}, {200, 50}});
+    REQUIRE_THROWS_WITH(make_engine(EngineKind::fast, spec),
+                        Catch::Contains("does not contain the part: 5000.000000 mm²"));
+    spec.blank = polygon({{10, 10}, {90, 10}, {90, 40}, {10, 40}});
+    REQUIRE_THROWS_WITH(make_engine(EngineKind::reference, spec),
+                        Catch::Contains("does not contain the part: 2600.000000 mm²"));
   }
   SECTION("an empty part") {
     spec.part.segments.clear();

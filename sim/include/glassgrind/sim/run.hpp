@@ -29,6 +29,11 @@ struct RunOptions {
   std::function<void(double)> progress;
 };
 
+/// The workpiece of a planned path: its part, the blank (default: the part
+/// dilated by the planned depth d_c), the wheel radius and the convex tips.
+removal::WorkpieceSpec workpiece_spec(const planner::ToolPath& path,
+                                      const std::optional<geometry::Contour>& blank = {});
+
 /// Everything a simulation produced: plan, samples, removal, summaries.
 struct RunResult {
   planner::ToolPath path;
