@@ -49,6 +49,28 @@ inline double dist_to_segment(const Vec2& x, const Vec2& a, const Vec2& b) {
   return (x - (a + t * d)).norm();
 }
 
+/// a_e, the radial depth of cut, is measured in the distance to the finished
+/// part: it is the spread of that distance over the cycle's cut F, i.e. the
+/// thickness of the layer the cycle cuts, measured normal to the part. On a
+/// straight edge the part's normals are the path normals and a_e = d_c; on an
+/// arc it is the ring's width d_c (a projection on the normal through the
+/// wheel centre would give d_c·r/(r + R_T)); a wheel lifted off the part
+/// by h cuts d_c − h; at a corner tip it is the tip stock the cycle reaches.
+/// The spread is taken over the vertices of F's boundary (where its pieces
+/// meet) and the point of each arc piece nearest the part (the bottom of a
+/// plunge).
+class DepthGauge {
+ public:
+  void add(double distance_to_part) {
+    lo_ = std::min(lo_, distance_to_part);
+    hi_ = std::max(hi_, distance_to_part);
+  }
+  double depth() const { return hi_ > lo_ ? hi_ - lo_ : 0.0; }
+
+ private:
+  double lo_ = 1e300, hi_ = -1e300;
+};
+
 /// A region swept by the wheel (radius rho) along a straight segment (p..q,
 /// p == q gives a disc) or a circular arc (centre o, radius r, from angle a0
 /// by the signed sweep; p and q are then its end points).
@@ -266,7 +288,13 @@ geometry::Contour dilate_mitred(const geometry::Contour& part_ccw, double stock_
 class CycleGeometry {
  public:
   explicit CycleGeometry(const Workpiece& wp) : wp_(&wp) {}
+  /// Nearest tip and overcut at wheel centre c; call before part_distance().
   void fill(const Vec2& c, CycleMetrics& m);
+  /// The point of the exact part contour nearest to p, for points within
+  /// about R_T of the last wheel centre passed to fill() (exact when the
+  /// part lies within 2 mm of p, the stock's thickness at most; otherwise the
+  /// nearest of the part segments that reach the wheel).
+  Vec2 nearest_part_point(const Vec2& p) const;
 
  private:
   const Workpiece* wp_;

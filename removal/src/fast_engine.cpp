@@ -107,7 +107,7 @@ class FastEngine final : public Engine {
     stock_.build(wp_.stock_rings);
   }
 
-  CycleMetrics step(const Vec2& c, const Vec2& v, double /*dt_s*/) override {
+  CycleMetrics step(const Vec2& c, const Vec2& /*v*/, double /*dt_s*/) override {
     const long k = cycle_++;
     CycleMetrics m;
     try {
@@ -120,7 +120,6 @@ class FastEngine final : public Engine {
         cand_.clear();
         stock_.tree().query([&](const Box& b) { return box_min_dist(b, c) <= R; },
                             [&](int i) { cand_.push_back(stock_.edges()[static_cast<std::size_t>(i)]); });
-        const Vec2 n = v.norm() > 0.0 ? Vec2(geometry::perp_left(v.normalized())) : Vec2(0.0, 1.0);
         ex_.clear();
         Box all;
         for (const Edge& e : cand_) {
@@ -128,13 +127,13 @@ class FastEngine final : public Engine {
           all.add(e.b);
         }
         if (stock_.inside(c)) all.add(Box{c.x() - R, c.y() - R, c.x() + R, c.y() + R});
-        const FrontResult fr = solver_.solve(c, c, true, rho_s, ex_, cand_, 0.0,
-                                             R + annulus_margin_mm, n, stock_, all.inflated(R), 0.0, R);
+        geo_.fill(c, m);
+        const FrontResult fr = solver_.solve(c, c, true, rho_s, ex_, cand_, 0.0, R + annulus_margin_mm,
+                                             stock_, all.inflated(R), 0.0, R);
         record(m, fr, 0.0);
         path_.add(c);
         prev_ = c;
         have_ref_ = false;
-        geo_.fill(c, m);
         return m;
       }
       const double s = (c - prev_).norm();
@@ -165,19 +164,18 @@ class FastEngine final : public Engine {
         for (std::size_t i = first_current; i < ex_.size(); ++i)
           if (ex_[i].p == path_.samples()[static_cast<std::size_t>(path_.current().first)])
             ex_[i].rear_cap = false;
-      const Vec2 n = geometry::perp_left((c - prev_) / s);
       const double rin = R + eps_mm - s - annulus_margin_mm;
       const double rout = std::sqrt(rho_s * rho_s + s * s) + annulus_margin_mm;
       const double drift = (c - ref_).norm();
-      const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, cand_, rin, rout, n, stock_,
-                                           roi_, rin_ref_ + drift, rout_ref_ - drift);
+      geo_.fill(c, m);
+      const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, cand_, rin, rout, stock_, roi_,
+                                           rin_ref_ + drift, rout_ref_ - drift);
       record(m, fr, s);
       const std::size_t nclosed = path_.closed().size();
       path_.add(c);
       for (std::size_t i = nclosed; i < path_.closed().size(); ++i)
         if (relevant_to_roi(static_cast<int>(i))) relevant_.push_back(static_cast<int>(i));
       prev_ = c;
-      geo_.fill(c, m);
     } catch (const std::exception& e) {
       rethrow_at_cycle(k, c, e);
     }
@@ -203,7 +201,7 @@ class FastEngine final : public Engine {
     m.removed_area_mm2 = a;
     m.h_eq_mm = s > 0.0 ? a / s : 0.0;
     m.contact_arc_mm = fr.contact;
-    m.a_e_mm = fr.hi > fr.lo ? fr.hi - fr.lo : 0.0;
+    m.a_e_mm = a > 0.0 ? solver_.depth([&](const Vec2& p) { return geo_.nearest_part_point(p); }) : 0.0;
   }
 
   void refresh(const Vec2& c, double s) {

@@ -354,7 +354,7 @@ void FrontSolver::intersect(int i, int j, bool stock_pair) {
 
 FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, double rho_s,
                                const std::vector<Sweep>& ex, const std::vector<Edge>& stock,
-                               double rin, double rout, const Vec2& n, const StockIndex& locator,
+                               double rin, double rout, const StockIndex& locator,
                                const Box& roi, double safe_in, double safe_out) {
   el_.clear();
   sp_.clear();
@@ -517,7 +517,6 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
   for (const Piece& p : pc_) o += p.pa;
   o /= static_cast<double>(pc_.size());
   double a2 = 0.0;
-  const double nth = std::atan2(n.y(), n.x());
   for (const Piece& p : pc_) {
     const Elem& e = el_[static_cast<std::size_t>(p.e)];
     const Vec2& pa = p.pa;
@@ -526,23 +525,10 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     if (e.arc) {
       c2 = e.r * e.r * (p.b - p.a) + cross(e.c - o, pb - pa);
       if (e.owner == 0) res.contact += e.r * (p.b - p.a);
-      for (double t : {nth, nth + pi}) {
-        const double tt = norm_into(t, p.a);
-        if (tt <= p.b) {
-          const double pr = (e.point(tt) - c1).dot(n);
-          res.lo = std::min(res.lo, pr);
-          res.hi = std::max(res.hi, pr);
-        }
-      }
     } else {
       c2 = cross(pa - o, pb - o);
     }
     a2 += e.dir * c2;
-    for (const Vec2& q : {pa, pb}) {
-      const double pr = (q - c1).dot(n);
-      res.lo = std::min(res.lo, pr);
-      res.hi = std::max(res.hi, pr);
-    }
   }
   res.area = 0.5 * a2;
   return res;

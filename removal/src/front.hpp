@@ -35,7 +35,6 @@ struct Elem {
 struct FrontResult {
   double area = 0.0;     ///< mm²
   double contact = 0.0;  ///< length of Σ's front arc on the boundary (mm)
-  double lo = 1e300, hi = -1e300;  ///< extent of the region along n
 };
 
 /// The per-cycle solver, with scratch buffers reused from cycle to cycle.
@@ -48,8 +47,35 @@ class FrontSolver {
   /// that needs no clipping); roi: a box that contains stock ∩ annulus.
   FrontResult solve(const Vec2& c0, const Vec2& c1, bool first, double rho_sigma,
                     const std::vector<Sweep>& ex, const std::vector<Edge>& stock, double rin,
-                    double rout, const Vec2& n, const StockIndex& locator, const Box& roi,
+                    double rout, const StockIndex& locator, const Box& roi,
                     double safe_in, double safe_out);
+  /// a_e of the last solve's region F (see DepthGauge): the spread of the
+  /// distance to the part over F's vertices and, on each arc piece, the
+  /// point nearest the part (in the direction from the arc's centre to the
+  /// part point nearest that centre: exact for part lines and circles).
+  /// nearest(p) gives the part point nearest to p.
+  template <class Nearest>
+  double depth(Nearest&& nearest) const {
+    DepthGauge g;
+    Vec2 centre(1e300, 1e300), towards = Vec2::Zero();
+    for (const Piece& p : pc_) {
+      g.add((p.pa - nearest(p.pa)).norm());
+      const Elem& e = el_[static_cast<std::size_t>(p.e)];
+      if (!e.arc) continue;
+      if (e.c != centre) {
+        centre = e.c;
+        towards = nearest(centre) - centre;
+      }
+      if (towards.squaredNorm() == 0.0) continue;
+      double t = std::atan2(towards.y(), towards.x()) - p.a;
+      t -= geometry::two_pi * std::floor(t / geometry::two_pi);
+      if (p.a + t < p.b) {
+        const Vec2 y = e.point(p.a + t);
+        g.add((y - nearest(y)).norm());
+      }
+    }
+    return g.depth();
+  }
 
  private:
   struct Split {

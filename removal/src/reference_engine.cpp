@@ -79,8 +79,10 @@ class ReferenceEngine final : public Engine {
         sw = Sweep::segment(prev_, c, wp_.R);
       }
       const Vec2 u = s > 0.0 ? Vec2((c - prev_) / s) : Vec2(1.0, 0.0);
-      const Vec2 n = geometry::perp_left(u);
-      double lo = 1e300, hi = -1e300, contact = 0.0, removed = 0.0;
+      geo_.fill(c, m);
+      DepthGauge depth;
+      double contact = 0.0, removed = 0.0;
+      auto widen = [&](const Vec2& q) { depth.add((q - geo_.nearest_part_point(q)).norm()); };
       const Box reach = sw.box();
       const int i0 = std::max(0, static_cast<int>(std::floor((reach.x0 - ox_) / tile_mm)));
       const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((reach.x1 - ox_) / tile_mm)));
@@ -100,10 +102,7 @@ class ReferenceEngine final : public Engine {
           for (const Vec2& q : corners) all_in = all_in && sw.core_distance(q) <= R + clear_tolerance_mm;
           if (all_in) {
             for (const Ring& r : t.rings)
-              for (const Vec2& q : r) {
-                lo = std::min(lo, (q - c).dot(n));
-                hi = std::max(hi, (q - c).dot(n));
-              }
+              for (const Vec2& q : r) widen(q);
             removed += t.area;
             t.reg = ExactRegion();
             t.refresh();
@@ -120,19 +119,13 @@ class ReferenceEngine final : public Engine {
           const double d = before - t.area;
           if (d <= 0.0) continue;
           removed += d;
-          for (const Vec2& q : inside_before) {
-            lo = std::min(lo, (q - c).dot(n));
-            hi = std::max(hi, (q - c).dot(n));
-          }
+          for (const Vec2& q : inside_before) widen(q);
           for (const Ring& r : t.rings)
             for (std::size_t e = 0; e < r.size(); ++e) {
               const Vec2& a = r[e];
               const Vec2& b = r[(e + 1) % r.size()];
               const double da = std::abs(sw.core_distance(a) - R);
-              if (da <= on_tol) {
-                lo = std::min(lo, (a - c).dot(n));
-                hi = std::max(hi, (a - c).dot(n));
-              }
+              if (da <= on_tol) widen(a);
               // contact arc: edges of the new boundary on the front cap
               if (da <= on_tol && std::abs((b - c).norm() - R) <= on_tol &&
                   std::abs((a - c).norm() - R) <= on_tol && (a - c).dot(u) >= -on_tol &&
@@ -143,11 +136,10 @@ class ReferenceEngine final : public Engine {
       removed_ += removed;
       m.removed_area_mm2 = removed;
       m.h_eq_mm = s > 0.0 ? removed / s : 0.0;
-      m.a_e_mm = hi > lo ? hi - lo : 0.0;
+      m.a_e_mm = removed > 0.0 ? depth.depth() : 0.0;
       m.contact_arc_mm = contact;
       path_.add(c);
       prev_ = c;
-      geo_.fill(c, m);
     } catch (const std::exception& e) {
       rethrow_at_cycle(k, c, e);
     }

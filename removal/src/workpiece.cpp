@@ -293,6 +293,21 @@ void CycleGeometry::fill(const Vec2& c, CycleMetrics& m) {
   }
 }
 
+Vec2 CycleGeometry::nearest_part_point(const Vec2& p) const {
+  double best = 1e300;
+  Vec2 q(1e300, 1e300);
+  for (int i : near_) {
+    const Segment& seg = wp_->part.segments[static_cast<std::size_t>(i)];
+    const Vec2 x = seg.point_at(seg.project(p));
+    const double d = (x - p).squaredNorm();
+    if (d < best) {
+      best = d;
+      q = x;
+    }
+  }
+  return q;
+}
+
 bool CycleGeometry::inside_part(const Vec2& c, double dist) {
   // the wheel runs ~R_T from the part, so one ring test serves ~R_T of travel
   if ((c - side_ref_).norm() < side_radius_) return side_inside_;

@@ -232,8 +232,9 @@ TEST_CASE("the lens removed when the wheel first reaches the blank is a circular
       CHECK(r.shape.conservation_error_rel < 1e-6);
       // nothing is removed before the wheel reaches the blank
       CHECK(r.m[10].removed_area_mm2 == 0.0);
-      // the radial depth of cut of a plunge is the lens chord of that cycle
-      CHECK(r.m.back().a_e_mm <= 2 * std::sqrt(2 * R_T * h) + 1e-6);
+      // a_e of a plunge: the last cycle cuts from the blank edge down to the
+      // bottom of the wheel, h below it (the bottom is inside an arc piece)
+      CHECK(r.m.back().a_e_mm == Approx(h).margin(kind == EngineKind::fast ? 1e-9 : 2e-5));
     }
   }
 }
@@ -416,6 +417,40 @@ TEST_CASE("the corner angle is fitted to the ground edges", "[removal][corner]")
     const Run r = run(EngineKind::fast, spec, pivot_pass(w, h, 0.1));
     CHECK(std::abs(geometry::rad_to_deg(r.shape.corners[0].angle_error_rad)) < 0.1);
     CHECK(r.shape.corners[0].angle_rad == Approx(pi / 2).margin(geometry::deg_to_rad(0.1)));
+  }
+}
+
+TEST_CASE("on an arc, h_eq is d_c scaled by the radii and a_e is the ring's width d_c",
+          "[removal][closed_form]") {
+  // A disc of radius rc: the stock is the ring rc..rc + d_c, the wheel centre
+  // runs on rc + R_T. Per unit of centre travel the ring loses
+  // d_c (rc + d_c/2) / (rc + R_T); along the path normals (the rays from the
+  // centre) the material in contact spans the whole ring, d_c.
+  const double rc = 150.0;
+  Contour disc;
+  disc.segments = {Segment::arc({0, 0}, rc, 0.0, pi), Segment::arc({0, 0}, rc, pi, pi)};
+  const WorkpieceSpec spec = spec_for(disc);
+  PathBuilder p(0.06);
+  p.arc({0, 0}, rc + R_T, -pi / 2, pi / 2);
+  const double h = d_c * (rc + d_c / 2) / (rc + R_T);
+  for (EngineKind kind : {EngineKind::fast, EngineKind::reference}) {
+    SECTION(std::string(to_string(kind))) {
+      const std::size_t n = kind == EngineKind::fast ? p.c.size() : 400;
+      const Run r = run(kind, spec, p, n);
+      double worst_h = 0, worst_ae = 0;
+      for (std::size_t i = 250; i < r.m.size(); ++i) {  // past the entry lens
+        worst_h = std::max(worst_h, std::abs(r.m[i].h_eq_mm - h));
+        worst_ae = std::max(worst_ae, std::abs(r.m[i].a_e_mm - d_c));
+      }
+      INFO("h_eq closed form " << h << " mm, worst deviation " << worst_h << " mm");
+      // the part and blank polygons sit inside their circles by up to the
+      // 1e-4 mm chord tolerance (2/3 of it on average), which thickens the
+      // ring by ~0.07 µm
+      CHECK(worst_h < 0.1 * um);
+      CHECK(worst_ae < 1 * um);
+      // the projection on the normal through the wheel centre would give this
+      CHECK(std::abs(d_c * rc / (rc + R_T) - d_c) > 10 * um);
+    }
   }
 }
 
