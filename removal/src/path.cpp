@@ -13,36 +13,59 @@ using geometry::unit;
 /// Appends points of the arc of circle (c, rad) from angle t0 to t1 (t1 > t0
 /// for CCW; t1 < t0 runs clockwise), the first and last exactly on the
 /// circle. Where the arc passes the box `focus` its chords have error <=
-/// fine; elsewhere they are coarse (0.2 rad). Interior vertices of fine runs
-/// sit at the equal-area radius, so each chord wedge keeps the sector's area.
+/// fine; elsewhere they are coarse (0.2 rad).
+///
+/// The fine vertices sit on one grid of angles, 2π·j/N for the whole circle
+/// whatever the arc, at the equal-area radius (each chord wedge keeps its
+/// sector's area). So two caps of the same circle (a piece's front disc and
+/// the next piece's rear disc at a corner) give the same vertices, and
+/// translated circles (successive wheel positions) give translated ones: the
+/// polygon errors cancel between them instead of leaving slivers of
+/// ~chord × arc length where pieces meet at an angle.
 void append_arc(Ring& out, const Vec2& c, double rad, double t0, double t1, double fine,
                 const Box& focus, bool include_first) {
   const double span = t1 - t0;
   const double dir = span >= 0.0 ? 1.0 : -1.0;
   const double total = std::abs(span);
   const double fine_alpha = 2.0 * std::acos(std::max(-1.0, 1.0 - std::min(fine, rad) / rad));
+  const double grid = two_pi / std::ceil(two_pi / fine_alpha);
+  const double f = std::sqrt(grid / std::sin(grid));
   const double coarse_alpha = std::max(fine_alpha, 0.2);
   const int ncoarse = std::max(1, static_cast<int>(std::ceil(total / coarse_alpha)));
   const double cstep = total / ncoarse;
   const double sag = rad * (1.0 - std::cos(0.5 * cstep)) + 1e-9;
-  if (include_first) out.push_back(c + rad * unit(t0));
-  Vec2 pa = c + rad * unit(t0);
-  for (int i = 0; i < ncoarse; ++i) {
-    const double a = t0 + dir * cstep * i;
-    const double b = a + dir * cstep;
-    const Vec2 pb = c + rad * unit(b);
-    // this step's arc lies in the box of its chord grown by the sagitta
+  auto angle = [&](int i) { return i == ncoarse ? t1 : t0 + dir * cstep * i; };
+  // which coarse steps pass the focus: their arc lies in the box of their
+  // chord grown by the sagitta
+  auto fine_step = [&](int i) {
+    if (focus.empty() || i >= ncoarse) return false;
     Box sb;
-    sb.add(pa);
-    sb.add(pb);
-    if (!focus.empty() && sb.inflated(sag).intersects(focus)) {
-      const int n = std::max(1, static_cast<int>(std::ceil(cstep / fine_alpha)));
-      const double step = cstep / n;
-      const double f = std::sqrt(step / std::sin(step));
-      for (int j = 1; j < n; ++j) out.push_back(c + rad * f * unit(a + dir * step * j));
+    sb.add(c + rad * unit(angle(i)));
+    sb.add(c + rad * unit(angle(i + 1)));
+    return sb.inflated(sag).intersects(focus);
+  };
+  if (include_first) out.push_back(c + rad * unit(t0));
+  bool fine_now = fine_step(0);
+  for (int i = 0; i < ncoarse; ++i) {
+    const double a = angle(i), b = angle(i + 1);
+    const bool fine_next = fine_step(i + 1);
+    // between two fine steps the grid carries on: no vertex on the circle
+    const bool carry_on = i + 1 < ncoarse && fine_now && fine_next;
+    if (fine_now) {
+      // the grid angles strictly after a, and before b — or up to b when
+      // the grid carries on (b itself is a grid angle then and then only)
+      const double lo = std::min(a, b), hi = std::max(a, b);
+      long j_lo = static_cast<long>(std::floor(lo / grid)) + 1;
+      long j_hi = static_cast<long>(std::ceil(hi / grid)) - 1;
+      if (carry_on && dir > 0.0) j_hi = static_cast<long>(std::floor(hi / grid));
+      if (carry_on && dir < 0.0) j_lo = static_cast<long>(std::ceil(lo / grid));
+      if (dir > 0.0)
+        for (long j = j_lo; j <= j_hi; ++j) out.push_back(c + rad * f * unit(grid * static_cast<double>(j)));
+      else
+        for (long j = j_hi; j >= j_lo; --j) out.push_back(c + rad * f * unit(grid * static_cast<double>(j)));
     }
-    out.push_back(pb);
-    pa = pb;
+    if (!carry_on) out.push_back(c + rad * unit(b));
+    fine_now = fine_next;
   }
 }
 
