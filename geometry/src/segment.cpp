@@ -111,7 +111,28 @@ double Segment::project(const Vec2& p) const {
   return (p - start).squaredNorm() <= (p - end).squaredNorm() ? 0.0 : L;
 }
 
-double Segment::distance_to(const Vec2& p) const { return (p - point_at(project(p))).norm(); }
+Vec2 Segment::nearest_point(const Vec2& p) const {
+  if (is_line()) {
+    const Vec2 d = end - start;
+    const double dd = d.squaredNorm();
+    if (dd <= 0.0) return start;
+    return start + std::clamp((p - start).dot(d) / dd, 0.0, 1.0) * d;
+  }
+  const Vec2 w = p - center;
+  const double wn = w.norm();
+  if (wn <= 0.0) return start;
+  const double sg = ccw() ? 1.0 : -1.0;
+  const Vec2 u0 = start - center, u1 = end - center;
+  bool in_range = true;
+  if (std::abs(sweep_rad) < two_pi) {
+    if (std::abs(sweep_rad) <= pi)
+      in_range = sg * cross(u0, w) >= 0.0 && sg * cross(w, u1) >= 0.0;
+    else  // outside the range is the short way from end to start
+      in_range = !(sg * cross(u1, w) > 0.0 && sg * cross(w, u0) > 0.0);
+  }
+  if (in_range) return center + (radius_mm / wn) * w;
+  return (p - start).squaredNorm() <= (p - end).squaredNorm() ? start : end;
+}
 
 int chords_for(double radius_mm, double sweep_rad, double chord_tolerance_mm) {
   const double tol = std::min(chord_tolerance_mm, radius_mm);

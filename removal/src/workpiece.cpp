@@ -297,8 +297,7 @@ Vec2 CycleGeometry::nearest_part_point(const Vec2& p) const {
   double best = 1e300;
   Vec2 q(1e300, 1e300);
   for (int i : near_) {
-    const Segment& seg = wp_->part.segments[static_cast<std::size_t>(i)];
-    const Vec2 x = seg.point_at(seg.project(p));
+    const Vec2 x = wp_->part.segments[static_cast<std::size_t>(i)].nearest_point(p);
     const double d = (x - p).squaredNorm();
     if (d < best) {
       best = d;

@@ -4,6 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdint>
+#include <vector>
+
 using namespace glassgrind::geometry;
 
 TEST_CASE("an arc is parametrised by arc length", "[geometry][segment]") {
@@ -16,6 +19,30 @@ TEST_CASE("an arc is parametrised by arc length", "[geometry][segment]") {
   CHECK((r.start - a.end).norm() < 1e-12);
   CHECK((r.tangent_at(0) - Vec2(1, 0)).norm() < 1e-12);
   CHECK(r.curvature_per_mm() == Approx(-0.1));
+}
+
+TEST_CASE("the nearest point of a segment is the point at its projection", "[geometry][segment]") {
+  // arcs both ways, short and longer than half a turn, a full circle, a line
+  const std::vector<Segment> segs = {
+      Segment::arc(Vec2(1, 2), 30.0, 0.3, 1.2),  Segment::arc(Vec2(-5, 4), 12.0, 2.0, -0.7),
+      Segment::arc(Vec2(0, 0), 50.0, -1.0, 4.5), Segment::arc(Vec2(3, -2), 8.0, 1.0, -5.0),
+      Segment::arc(Vec2(0, 0), 20.0, 0.5, two_pi), Segment::line(Vec2(-3, 1), Vec2(40, 25))};
+  std::uint32_t state = 12345u;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state) / 4294967296.0;
+  };
+  for (const Segment& seg : segs) {
+    double worst = 0.0;
+    for (int i = 0; i < 2000; ++i) {
+      const Vec2 p(-80.0 + 160.0 * next(), -80.0 + 160.0 * next());
+      const Vec2 q = seg.point_at(seg.project(p));
+      worst = std::max(worst, std::abs((p - seg.nearest_point(p)).norm() - (p - q).norm()));
+    }
+    CHECK(worst < 1e-9);
+  }
+  // the centre of an arc: its start
+  CHECK((segs[0].nearest_point(segs[0].center) - segs[0].start).norm() == 0.0);
 }
 
 TEST_CASE("polygonised arcs keep the chord error", "[geometry][segment]") {

@@ -46,8 +46,11 @@ struct Segment {
   double angle_at(double s_mm) const;
   /// The same segment traversed the other way.
   Segment reversed() const;
+  /// The point of the segment nearest to p (no trigonometry: an arc's range
+  /// is tested with cross products).
+  Vec2 nearest_point(const Vec2& p) const;
   /// Distance from p to the nearest point of the segment, mm.
-  double distance_to(const Vec2& p) const;
+  double distance_to(const Vec2& p) const { return (p - nearest_point(p)).norm(); }
   /// Arc length of the point of the segment nearest to p.
   double project(const Vec2& p) const;
 };
