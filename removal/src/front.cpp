@@ -116,6 +116,12 @@ void FrontSolver::add_clipped(const Elem& e, const Vec2& ck, double rin, double 
     if (a <= 0.0) return;
     const Vec2 f = e.p0 - ck;
     const double b = f.dot(d), cc = f.squaredNorm();
+    // quick rejections without roots (most stock candidates): both ends
+    // inside the inner circle, or both beyond the outer one with the point
+    // nearest ck at an end
+    const double c1 = (e.p1 - ck).squaredNorm();
+    if (rin > 0.0 && cc < rin * rin && c1 < rin * rin) return;
+    if (cc > rout * rout && c1 > rout * rout && (b >= 0.0 || -b >= a)) return;
     const double disc_o = b * b - a * (cc - rout * rout);
     if (disc_o <= 0.0) return;
     const double so = std::sqrt(disc_o);
@@ -262,9 +268,9 @@ void FrontSolver::add_sweep(const Sweep& sw, int owner) {
   for (int end = 0; end < 2; ++end) {
     // the ray at one end splits the other end's cap
     if ((end == 0 && !sw.front_cap) || (end == 1 && !sw.rear_cap)) continue;
-    const double ang = end == 0 ? sw.a0 : a1;
-    ray.p0 = sw.o - L * geometry::unit(ang);
-    ray.p1 = sw.o + L * geometry::unit(ang);
+    const Vec2& dir = end == 0 ? sw.e0 : sw.e1;  // unit(a0), unit(a1)
+    ray.p0 = sw.o - L * dir;
+    ray.p1 = sw.o + L * dir;
     tmp_.push_back(ray);
   }
 }
