@@ -288,7 +288,7 @@ geometry::Contour dilate_mitred(const geometry::Contour& part_ccw, double stock_
 class CycleGeometry {
  public:
   explicit CycleGeometry(const Workpiece& wp) : wp_(&wp) {}
-  /// Nearest tip and overcut at wheel centre c; call before part_distance().
+  /// Nearest tip and overcut at wheel centre c; call before nearest_part_point().
   void fill(const Vec2& c, CycleMetrics& m);
   /// The point of the exact part contour nearest to p, for points within
   /// about R_T of the last wheel centre passed to fill() (exact when the

@@ -52,8 +52,9 @@ void append_arc(Ring& out, const Vec2& c, double rad, double t0, double t1, doub
     // between two fine steps the grid carries on: no vertex on the circle
     const bool carry_on = i + 1 < ncoarse && fine_now && fine_next;
     if (fine_now) {
-      // the grid angles strictly after a, and before b — or up to b when
-      // the grid carries on (b itself is a grid angle then and then only)
+      // the grid angles strictly after a and before b, or up to and
+      // including b when the grid carries on (a grid angle that falls
+      // exactly on b then is not lost between the two steps)
       const double lo = std::min(a, b), hi = std::max(a, b);
       long j_lo = static_cast<long>(std::floor(lo / grid)) + 1;
       long j_hi = static_cast<long>(std::ceil(hi / grid)) - 1;

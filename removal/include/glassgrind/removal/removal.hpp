@@ -50,7 +50,7 @@ geometry::Contour default_blank(const geometry::Contour& part, double stock_mm);
 struct CycleMetrics {
   double removed_area_mm2 = 0.0;  ///< ΔA_k
   double h_eq_mm = 0.0;           ///< ΔA_k / |c_k − c_(k−1)|, 0 when the wheel stands still
-  double a_e_mm = 0.0;            ///< radial depth of cut along the path normal
+  double a_e_mm = 0.0;            ///< radial depth of cut: thickness of the layer cut, normal to the part
   double contact_arc_mm = 0.0;    ///< length of the wheel circle in contact with stock
   double tip_clearance_mm = 0.0;  ///< |c − Q| − R_T to the nearest tip (NaN if none)
   double tip_distance_mm = 0.0;   ///< |c − Q| to the nearest tip (the paper's Fig 10)
