@@ -236,8 +236,9 @@ increasing = ["pivot", "extend", "four-arc"]
     # the stock ring between rc and rc + d_c, swept by a centre on radius rc + R_T
     heq = DC * (rc + DC / 2) / (rc + RT)
     t += f'"runs.four-arc.summary.median_h_eq_on_edges_mm" = {{ value = {heq!r}, abs = 1e-4 }}\n'
-    # a_e along the path normals (the rays from the disc's centre) is the
-    # ring's width d_c, not its projection d_c rc / (rc + R_T) = 0.1043 mm
+    # a_e, the layer thickness measured normal to the part (along the rays
+    # from the disc's centre), is the ring's width d_c, not its projection on
+    # the normal through the wheel centre, d_c rc / (rc + R_T) = 0.1043 mm
     t += f'"runs.four-arc.summary.max_a_e_mm" = {{ value = {DC!r}, abs = 1e-4 }}\n'
     t += '"runs.four-arc.summary.max_undercut_mm" = { max = 0.001 }\n'
     circle = ["%", "(600 mm disc)", "G21 G90 G17", "G0 X300 Y0", "G3 X300 Y0 I-300 J0 F3600", "M2", "%"]
