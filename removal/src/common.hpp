@@ -363,5 +363,8 @@ double ring_disc_area(const Ring& ring, const Vec2& c, double r);
 
 /// Rethrows anything as Error naming the cycle and the wheel position.
 [[noreturn]] void rethrow_at_cycle(long cycle, const Vec2& c, const std::exception& e);
+/// Rethrows an Error as it is and anything else as an Error saying that the
+/// ground shape was being measured. Call it from a catch block only.
+[[noreturn]] void rethrow_while_measuring(const std::exception& e);
 
 }  // namespace glassgrind::removal::detail

@@ -185,10 +185,8 @@ class FastEngine final : public Engine {
   FinalShape finish() override {
     try {
       return analyse_shape(wp_, remaining_rings(), removed_, path_.all_sweeps(wp_.R));
-    } catch (const Error&) {
-      throw;
     } catch (const std::exception& e) {
-      throw Error(std::string("removal failed while measuring the ground shape: ") + e.what());
+      rethrow_while_measuring(e);
     }
   }
 

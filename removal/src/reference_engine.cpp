@@ -152,10 +152,8 @@ class ReferenceEngine final : public Engine {
       for (const Tile& t : tiles_)
         for (const Ring& r : t.rings) rings.push_back(r);
       return analyse_shape(wp_, std::move(rings), removed_, path_.all_sweeps(wp_.R));
-    } catch (const Error&) {
-      throw;
     } catch (const std::exception& e) {
-      throw Error(std::string("removal failed while measuring the ground shape: ") + e.what());
+      rethrow_while_measuring(e);
     }
   }
 

@@ -324,6 +324,11 @@ void rethrow_at_cycle(long cycle, const Vec2& c, const std::exception& e) {
                           cycle, c.x(), c.y(), msg));
 }
 
+void rethrow_while_measuring(const std::exception& e) {
+  if (dynamic_cast<const Error*>(&e)) throw;
+  throw Error(std::string("removal failed while measuring the ground shape: ") + e.what());
+}
+
 }  // namespace detail
 
 geometry::Contour default_blank(const geometry::Contour& part, double stock_mm) {
