@@ -507,14 +507,6 @@ void Canvas::blit(const Image& image, const Box& box) {
   scaled(cv::Rect(dst.x - x0, dst.y - y0, dst.width, dst.height)).copyTo(mat_(dst));
 }
 
-Image Canvas::to_image() const {
-  Image img;
-  img.width_px = mat_.cols;
-  img.height_px = mat_.rows;
-  img.rgb.resize(static_cast<std::size_t>(mat_.cols) * static_cast<std::size_t>(mat_.rows) * 3);
-  cv::Mat rgb(mat_.rows, mat_.cols, CV_8UC3, img.rgb.data());
-  cv::cvtColor(mat_, rgb, cv::COLOR_BGR2RGB);
-  return img;
-}
+Image Canvas::to_image() const { return image_of_bgr(mat_); }
 
 }  // namespace glassgrind::render::detail

@@ -11,6 +11,9 @@
 
 namespace glassgrind::render::detail {
 
+/// An RGB Image of a BGR OpenCV image (a copy).
+Image image_of_bgr(const cv::Mat& bgr);
+
 /// Sub-pixel bits passed to OpenCV's drawing functions.
 inline constexpr int draw_shift_bits = 4;
 /// Largest coordinate magnitude (px) handed to OpenCV after clipping.

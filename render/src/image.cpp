@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "canvas.hpp"
+
 #include <glassgrind/geometry/error.hpp>
 #include <glassgrind/render/image.hpp>
 
@@ -33,6 +35,15 @@ cv::Mat bgr_of(const Image& image) {
   return bgr;
 }
 
+void check(const Image& image, const char* what) {
+  if (image.empty() ||
+      image.rgb.size() != static_cast<std::size_t>(image.width_px) * static_cast<std::size_t>(image.height_px) * 3)
+    throw Error(std::string(what) + ": empty or inconsistent image");
+}
+
+}  // namespace
+
+namespace detail {
 Image image_of_bgr(const cv::Mat& bgr) {
   Image img;
   img.width_px = bgr.cols;
@@ -42,14 +53,7 @@ Image image_of_bgr(const cv::Mat& bgr) {
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   return img;
 }
-
-void check(const Image& image, const char* what) {
-  if (image.empty() ||
-      image.rgb.size() != static_cast<std::size_t>(image.width_px) * static_cast<std::size_t>(image.height_px) * 3)
-    throw Error(std::string(what) + ": empty or inconsistent image");
-}
-
-}  // namespace
+}  // namespace detail
 
 Rgb series_color(std::size_t i) { return series_cycle[i % series_cycle.size()]; }
 
@@ -99,7 +103,7 @@ void write_png(const Image& image, const std::filesystem::path& file) {
 Image read_png(const std::filesystem::path& file) {
   const cv::Mat bgr = cv::imread(file.string(), cv::IMREAD_COLOR);
   if (bgr.empty()) throw Error("cannot read image " + file.string());
-  return image_of_bgr(bgr);
+  return detail::image_of_bgr(bgr);
 }
 
 Image resize_to_width(const Image& image, int width_px) {
@@ -110,7 +114,7 @@ Image resize_to_width(const Image& image, int width_px) {
   cv::Mat out;
   cv::resize(bgr_of(image), out, cv::Size(width_px, height_px), 0, 0,
              width_px < image.width_px ? cv::INTER_AREA : cv::INTER_LINEAR);
-  return image_of_bgr(out);
+  return detail::image_of_bgr(out);
 }
 
 }  // namespace glassgrind::render

@@ -19,8 +19,6 @@ using geometry::Vec2;
 
 namespace {
 
-constexpr double window_margin_fraction = 0.15;
-constexpr double min_window_margin_s = 0.05;
 /// Distance panels share a y range unless their spans differ by more than this.
 constexpr double own_scale_ratio = 10.0;
 
@@ -59,11 +57,7 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
     c.cycle_s = k.cycle_time_s > 0 ? k.cycle_time_s : (r.run->samples.size() ? r.run->samples.t_s.back() : nan);
     if (c.corner_index != no_index) {
       c.timing = corner_timing(*r.run, c.corner_index, first_sample_of_moves(*r.run));
-      if (c.timing.valid) {
-        const double dur = c.timing.t_e - c.timing.t_a;
-        const double m = std::max(min_window_margin_s, window_margin_fraction * dur);
-        std::tie(c.i0, c.i1) = sample_range(r.run->samples, c.timing.t_a - m, c.timing.t_e + m);
-      }
+      if (c.timing.valid) std::tie(c.i0, c.i1) = transition_window(r.run->samples, c.timing);
     }
     cols.push_back(std::move(c));
   }

@@ -16,9 +16,6 @@ using geometry::Vec2;
 
 namespace {
 
-/// Time shown before A and after E, as a fraction of the transition time.
-constexpr double window_margin_fraction = 0.15;
-constexpr double min_window_margin_s = 0.05;
 /// The distance and clearance panels are scaled to their values from A to E
 /// (plus this fraction of that span on each side); the approach and leave
 /// segments, which move off by tens of mm, leave the panel at the top.
@@ -92,9 +89,7 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
   const CornerTiming tm = corner_timing(run, corner_index, first);
   if (!tm.valid) return page.render();
   const auto& smp = run.samples;
-  const double dur = tm.t_e - tm.t_a;
-  const double margin = std::max(min_window_margin_s, window_margin_fraction * dur);
-  const auto [i0, i1] = sample_range(smp, tm.t_a - margin, tm.t_e + margin);
+  const auto [i0, i1] = transition_window(smp, tm);
   const std::vector<double> t = slice(smp.t_s, i0, i1);
   std::vector<double> dq;
   dq.reserve(t.size());
@@ -122,7 +117,7 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
     for (Axes* ax : {&depth, &clear})
       ax->add_vline({smp.t_s[i], tm.names[k], palette::mid_grey, LineStyle::dotted, 1.0});
   }
-  dist.add_note("shaded: transition A–E, " + fixed(dur, 3) + " s");
+  dist.add_note("shaded: transition A–E, " + fixed(tm.t_e - tm.t_a, 3) + " s");
 
   if (!run.metrics.empty()) {
     Series& h = depth.plot(t, metric(run, i0, i1, [](const removal::CycleMetrics& m) { return m.h_eq_mm; }),

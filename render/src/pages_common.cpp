@@ -79,6 +79,12 @@ std::pair<std::size_t, std::size_t> sample_range(const sim::Samples& s, double t
   return {static_cast<std::size_t>(lo - t.begin()), static_cast<std::size_t>(hi - t.begin())};
 }
 
+std::pair<std::size_t, std::size_t> transition_window(const sim::Samples& s, const CornerTiming& t) {
+  constexpr double margin_fraction = 0.15, min_margin_s = 0.05;
+  const double margin = std::max(min_margin_s, margin_fraction * (t.t_e - t.t_a));
+  return sample_range(s, t.t_a - margin, t.t_e + margin);
+}
+
 std::vector<double> slice(const std::vector<double>& v, std::size_t i0, std::size_t i1) {
   i1 = std::min(i1, v.size());
   if (i0 >= i1) return {};

@@ -55,6 +55,9 @@ std::vector<std::string> transition_point_names(int n_moves);
 
 /// Sample index range [i0, i1) with t in [t0, t1] (t_s is non-decreasing).
 std::pair<std::size_t, std::size_t> sample_range(const sim::Samples& s, double t0, double t1);
+/// The samples of a transition's close-up: A to E with a margin of 15 % of
+/// the A–E time (at least 0.05 s) on each side.
+std::pair<std::size_t, std::size_t> transition_window(const sim::Samples& s, const CornerTiming& t);
 std::vector<double> slice(const std::vector<double>& v, std::size_t i0, std::size_t i1);
 /// Copies of v with every value multiplied by k.
 std::vector<double> scaled(std::vector<double> v, double k);
