@@ -1,12 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Replays what the fuzzers found (tests/fuzz/regressions/<target>/) and the
 // seed corpus (tests/fuzz/corpus/<target>/) through the readers and the
-// planner, as fuzz_gcode and fuzz_dxf do: every input must be read (and
-// planned) or refused with glassgrind::Error; any other exception, a crash or
-// a hang is a regression.
-#include <glassgrind/planner/dxf.hpp>
-#include <glassgrind/planner/gcode.hpp>
-#include <glassgrind/planner/plan.hpp>
+// planner, with the fuzz targets' own code (tests/fuzz/feed.hpp): every input
+// must be read (and planned) or refused with glassgrind::Error; any other
+// exception, a crash or a hang is a regression.
+#include "../fuzz/feed.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -25,8 +23,6 @@ namespace {
 
 const fs::path fuzz_dir = fs::path(GLASSGRIND_SOURCE_DIR) / "tests" / "fuzz";
 
-/// The fuzz targets' curve-fit budget (tests/fuzz/fuzz_*.cpp).
-constexpr long fuzz_curve_evaluations = 100'000;
 /// One input may take at most this long (s): the fuzzers stop at 5 s under
 /// the sanitizers; this leaves room for a loaded CI machine.
 constexpr double max_seconds_per_input = 30.0;
@@ -46,38 +42,6 @@ std::string slurp(const fs::path& p) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-/// What fuzz_gcode does, with glassgrind::Error swallowed.
-void feed_gcode(const std::string& text) {
-  planner::GcodeReadOptions options;
-  options.max_curve_evaluations = fuzz_curve_evaluations;
-  try {
-    const auto prog = planner::read_gcode(text, "fuzz.ngc", options);
-    try {
-      (void)planner::plan(prog.contour, planner::PlanParams{});
-    } catch (const Error&) {
-    }
-  } catch (const Error&) {
-  }
-  try {
-    (void)planner::read_gcode_path(text, "fuzz.ngc", options);
-  } catch (const Error&) {
-  }
-}
-
-/// What fuzz_dxf does, with glassgrind::Error swallowed.
-void feed_dxf(const std::string& text) {
-  planner::DxfOptions options;
-  options.max_curve_evaluations = fuzz_curve_evaluations;
-  try {
-    const auto dxf = planner::read_dxf(text, "fuzz.dxf", options);
-    try {
-      (void)planner::plan(dxf.contour, planner::PlanParams{});
-    } catch (const Error&) {
-    }
-  } catch (const Error&) {
-  }
 }
 
 template <class Feed>
@@ -102,12 +66,12 @@ void replay(const std::string& target, Feed feed) {
 
 TEST_CASE("every G-code fuzz regression and seed is read and planned or refused with an Error",
           "[planner][fuzz]") {
-  replay("gcode", feed_gcode);
+  replay("gcode", fuzz::feed_gcode);
 }
 
 TEST_CASE("every DXF fuzz regression and seed is read and planned or refused with an Error",
           "[planner][fuzz]") {
-  replay("dxf", feed_dxf);
+  replay("dxf", fuzz::feed_dxf);
 }
 
 TEST_CASE("a huge spline runs out of the curve-fit budget with an Error, not a hang",
