@@ -13,8 +13,6 @@ namespace glassgrind::geometry {
 namespace {
 /// Two segments closer than this where they are not neighbours cross (mm).
 constexpr double crossing_tolerance_mm = 1e-7;
-/// Chords used to measure the area of arcs exactly enough for orientation.
-constexpr double area_chord_tolerance_mm = 1e-6;
 
 std::string describe(const Vec2& p) { return fmt::format("({:.4f}, {:.4f})", p.x(), p.y()); }
 
