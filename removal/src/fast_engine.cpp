@@ -101,6 +101,64 @@ bool clip_to_box(Vec2& a, Vec2& b, const Box& bx) {
   return true;
 }
 
+/// The part of the stadium Σ_k (radius rho, from c0 to c1) ahead of c0,
+/// K = Σ_k ∩ {(x − c0)·u >= 0}: F_k lies in it, since the rest of Σ_k is in
+/// the disc at c0, which the last step's exclusion contains. Convex, so a
+/// linear function has its least value at a corner or on the front arc.
+class StepAhead {
+ public:
+  StepAhead(const Vec2& c0, const Vec2& c1, double rho) : c0_(c0), c1_(c1), rho_(rho) {
+    u_ = (c1 - c0).normalized();
+    const Vec2 n = rho * geometry::perp_left(u_);
+    corner_[0] = c0 + n;
+    corner_[1] = c0 - n;
+    corner_[2] = c1 + n;
+    corner_[3] = c1 - n;
+  }
+  /// min over K of g·(x − base).
+  double min_of(const Vec2& g, const Vec2& base) const {
+    double m = 1e300;
+    for (const Vec2& k : corner_) m = std::min(m, g.dot(k - base));
+    if (g.dot(u_) < 0.0) m = std::min(m, g.dot(c1_ - base) - rho_ * g.norm());
+    return m;
+  }
+  /// True if sweep w cannot reach K outside the disc D(c0, rho_c0): then
+  /// leaving w out of the exclusions does not change F_k. Sufficient
+  /// conditions, tried at each end e of w's path (direction t leaving the
+  /// path there): the point of w's path nearest any x ∈ K is e (K lies
+  /// beyond the normal line at e, and for an arc also within a quarter turn
+  /// of e about the centre, so the distance to the arc grows away from e),
+  /// and the lens D(e, ρ_w) \ D(c0, rho_c0) — on e's side of the two
+  /// circles' radical line — misses K.
+  bool misses(const Sweep& w, double rho_c0) const {
+    return misses_from(w, w.q, false, rho_c0) || misses_from(w, w.p, true, rho_c0);
+  }
+
+ private:
+  bool misses_from(const Sweep& w, const Vec2& e, bool at_start, double rho_c0) const {
+    const double scale = rho_ + (e - c0_).norm();
+    const double tol = 1e-12 * scale * scale;
+    if (w.is_arc) {
+      if (std::abs(w.sweep) > geometry::pi / 2 + 1e-12) return false;
+      const Vec2& radial = at_start ? w.e0 : w.e1;
+      const double sg = (w.sweep > 0.0) == !at_start ? 1.0 : -1.0;
+      const Vec2 t = sg * geometry::perp_left(radial);
+      if (min_of(t, w.o) <= tol || min_of(radial, w.o) <= tol) return false;
+    } else {
+      const Vec2 t = at_start ? Vec2(w.p - w.q) : Vec2(w.q - w.p);
+      if (min_of(t, e) < 0.0) return false;
+    }
+    // x ∈ D(e, ρ_w) \ D(c0, rho_c0) ⇒ |x − e|² − ρ_w² <= |x − c0|² − rho_c0²
+    // ⇔ 2 (x − c0)·(e − c0) >= |e − c0|² − (ρ_w² − rho_c0²)
+    const Vec2 q = e - c0_;
+    const double rhs = q.squaredNorm() - (w.rho - rho_c0) * (w.rho + rho_c0);
+    return rhs + 2.0 * min_of(-q, c0_) > tol;
+  }
+  Vec2 c0_, c1_, u_;
+  double rho_;
+  Vec2 corner_[4];
+};
+
 class FastEngine final : public Engine {
  public:
   explicit FastEngine(Workpiece wp) : wp_(std::move(wp)), geo_(wp_) {
@@ -164,11 +222,21 @@ class FastEngine final : public Engine {
         for (std::size_t i = first_current; i < ex_.size(); ++i)
           if (ex_[i].p == path_.samples()[static_cast<std::size_t>(path_.current().first)])
             ex_[i].rear_cap = false;
+      // exclusions that cannot reach the part of Σ_k outside the disc at
+      // prev_ (which the last step's stadium, radius R + ε, contains) go
+      const StepAhead ahead(prev_, c, rho_s);
+      ex_.erase(std::remove_if(ex_.begin(), ex_.end(),
+                               [&](const Sweep& w) {
+                                 const bool last_step = !w.is_arc && w.q == prev_;
+                                 return !last_step && ahead.misses(w, R + eps_mm);
+                               }),
+                ex_.end());
       const double rin = R + eps_mm - s - annulus_margin_mm;
       const double rout = std::sqrt(rho_s * rho_s + s * s) + annulus_margin_mm;
       const double drift = (c - ref_).norm();
       geo_.fill(c, m);
-      const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, cand_, rin, rout, stock_, roi_,
+      select_near(c, rin, rout);
+      const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, near_, rin, rout, stock_, roi_,
                                            rin_ref_ + drift, rout_ref_ - drift);
       record(m, fr, s);
       const std::size_t nclosed = path_.closed().size();
@@ -200,6 +268,28 @@ class FastEngine final : public Engine {
     m.h_eq_mm = s > 0.0 ? a / s : 0.0;
     m.contact_arc_mm = fr.contact;
     m.a_e_mm = a > 0.0 ? solver_.depth([&](const Vec2& p) { return geo_.nearest_part_point(p); }) : 0.0;
+  }
+
+  /// The candidate stock edges that reach this cycle's annulus rin..rout
+  /// about c (a cheap pass over the candidates kept for refresh_mm of travel:
+  /// on a gently curved edge nearly tangent to the wheel, ten times as many
+  /// lie in the wide ring as in the cycle's).
+  void select_near(const Vec2& c, double rin, double rout) {
+    near_.clear();
+    const double rin2 = rin > 0.0 ? rin * rin : -1.0, rout2 = rout * rout;
+    for (const Edge& e : cand_) {
+      const Vec2 fa = e.a - c;
+      const double ca = fa.squaredNorm(), cb = (e.b - c).squaredNorm();
+      if (ca < rin2 && cb < rin2) continue;  // inside the inner circle
+      if (ca > rout2 && cb > rout2) {
+        // both ends beyond the outer circle: the edge reaches it only if its
+        // point nearest c lies inside
+        const Vec2 d = e.b - e.a;
+        const double dd = d.squaredNorm(), b = fa.dot(d);
+        if (b >= 0.0 || -b >= dd || b * b - dd * (ca - rout2) <= 0.0) continue;
+      }
+      near_.push_back(e);
+    }
   }
 
   void refresh(const Vec2& c, double s) {
@@ -480,6 +570,7 @@ class FastEngine final : public Engine {
   StockIndex stock_;
   FrontSolver solver_;
   std::vector<Edge> cand_;
+  std::vector<Edge> near_;  ///< the candidates that reach this cycle's annulus
   std::vector<Sweep> ex_;
   std::vector<int> relevant_;
   Box roi_;
