@@ -7,7 +7,6 @@
 namespace glassgrind::removal::detail {
 
 namespace {
-using geometry::pi;
 using geometry::two_pi;
 
 /// An own cap piece whose midpoint lies this far inside its own sweep is
@@ -16,35 +15,45 @@ constexpr double own_inside_tol_mm = 1e-9;
 /// Pieces shorter than this (in their parameter) are dropped.
 constexpr double tiny_param = 1e-15;
 
-inline double norm_into(double theta, double lo) {
-  double t = theta - lo;
-  while (t < 0.0) t += two_pi;
-  while (t >= two_pi) t -= two_pi;
+/// The pseudo-angle of direction v, moved by whole turns into [lo, lo + 4).
+inline double pang_from(const Vec2& v, double lo) {
+  double t = pang(v) - lo;
+  t -= 4.0 * std::floor(0.25 * t);
   return lo + t;
 }
 
+/// The CCW range of pseudo-angles from direction a to direction b, whose
+/// true angle is known to be below π (small) or above it: rounding then
+/// cannot turn a nearly empty range into a nearly full one, or back.
+inline void pang_range(const Vec2& a, const Vec2& b, bool small, double& lo, double& hi) {
+  lo = pang(a);
+  double span = pang(b) - lo;
+  if (span < 0.0) span += 4.0;
+  if (small && span > 3.0) span = 0.0;
+  if (!small && span < 1.0) span = 4.0;
+  hi = lo + span;
+}
+
 /// Could p (on the circle of arc e) lie in e's angular range? Exact for
-/// ranges up to π by cross products with the end points; true otherwise.
+/// ranges up to a half turn by cross products with the end points; true
+/// otherwise.
 inline bool maybe_in_range(const Elem& e, const Vec2& p) {
-  if (e.ub - e.ua > geometry::pi) return true;
+  if (e.ub - e.ua > 2.0) return true;
   const Vec2 a = e.pa - e.c, b = e.pb - e.c, d = p - e.c;
   const double tol = 1e-12 * e.r * e.r;
   return cross(a, d) >= -tol && cross(d, b) >= -tol;
 }
 
-void arc_box(Elem& e, bool ends_known = false) {
+/// The box of arc e from its end points pa, pb and the axis points between.
+void arc_box(Elem& e) {
   e.box = Box{};
-  if (!ends_known) {
-    e.pa = e.point(e.ua);
-    e.pb = e.point(e.ub);
-  }
   e.box.add(e.pa);
   e.box.add(e.pb);
-  const int k0 = static_cast<int>(std::ceil(e.ua / (pi / 2))), k1 = static_cast<int>(std::floor(e.ub / (pi / 2)));
+  // the axis directions: whole pseudo-angles
+  const int k0 = static_cast<int>(std::ceil(e.ua)), k1 = static_cast<int>(std::floor(e.ub));
   for (int k = k0; k <= k1; ++k) {
-    const double a = k * (pi / 2);
+    const double a = k;
     if (a > e.ua && a < e.ub) {
-      // (cos, sin) of a multiple of π/2, exactly
       const int m = ((k % 4) + 4) % 4;
       const Vec2 u = m == 0 ? Vec2(1, 0) : m == 1 ? Vec2(0, 1) : m == 2 ? Vec2(-1, 0) : Vec2(0, -1);
       e.box.add(e.c + e.r * u);
@@ -63,32 +72,48 @@ void seg_box(Elem& e) {
 /// The midpoint of an arc piece (chord midpoint pushed onto the circle for
 /// short pieces).
 inline Vec2 arc_mid(const Elem& e, double a, double b, const Vec2& pa, const Vec2& pb) {
-  if (b - a < 1.0) {
+  if (b - a < 0.6) {
     const Vec2 m = 0.5 * (pa + pb) - e.c;
     const double l = m.norm();
     if (l > 0.5 * e.r) return e.c + (e.r / l) * m;
   }
   return e.point(0.5 * (a + b));
 }
+/// The angle (rad) turned from direction a to direction b going CCW, for a
+/// range of pseudo-angle span in (0, 4].
+inline double arc_turn(const Vec2& a, const Vec2& b, double span) {
+  double t = std::atan2(cross(a, b), a.dot(b));  // (−π, π]
+  if (t < 0.0 || (t == 0.0 && span > 2.0)) t = span > 1.0 ? t + two_pi : 0.0;
+  return t;
+}
 }  // namespace
 
 void FrontSolver::add_clipped(const Elem& e, const Vec2& ck, double rin, double rout) {
   // segments are clipped to the region of interest box as well
-  constexpr double wlo = -1e300, whi = 1e300;
   auto push_one = [&](double a, double b) {
     if (!(b - a > tiny_param)) return;
     el_.push_back(e);
     Elem& x = el_.back();
-    const bool same = (a == e.ua && b == e.ub && e.has_s);  // has_s marks known ends here
-    x.has_s = false;
     x.ua = a;
     x.ub = b;
-    if (x.arc) arc_box(x, same);
-    else seg_box(x);
+    seg_box(x);
+  };
+  // an arc piece from a (point pa) to b (point pb)
+  auto push_arc = [&](double a, const Vec2& pa, double b, const Vec2& pb) {
+    if (!(b - a > tiny_param)) return;
+    el_.push_back(e);
+    Elem& x = el_.back();
+    x.ua = a;
+    x.ub = b;
+    x.pa = pa;
+    x.pb = pb;
+    arc_box(x);
   };
   auto push = [&](double a, double b) {
     if (!(b - a > tiny_param)) return;
-    if (!e.arc) {
+    if (e.arc) {
+      push_arc(a, e.pa, b, e.pb);
+    } else {
       // Liang–Barsky on [a, b]
       const Vec2 d = e.p1 - e.p0;
       double t0 = a, t1 = b;
@@ -102,13 +127,7 @@ void FrontSolver::add_clipped(const Elem& e, const Vec2& ck, double rin, double 
       if (lim(-d.x(), e.p0.x() - roi_.x0) && lim(d.x(), roi_.x1 - e.p0.x()) &&
           lim(-d.y(), e.p0.y() - roi_.y0) && lim(d.y(), roi_.y1 - e.p0.y()))
         push_one(t0, t1);
-      return;
     }
-    if (whi - wlo >= two_pi) {
-      push_one(a, b);
-      return;
-    }
-    for (int k = -2; k <= 2; ++k) push_one(std::max(a, wlo + k * two_pi), std::min(b, whi + k * two_pi));
   };
   if (!e.arc) {
     const Vec2 d = e.p1 - e.p0;
@@ -152,38 +171,44 @@ void FrontSolver::add_clipped(const Elem& e, const Vec2& ck, double rin, double 
     if (r >= rin && r <= rout) push(e.ua, e.ub);
     return;
   }
-  const double phi = std::atan2(dc.y(), dc.x());
-  // |p − ck|² = r² + D² + 2 r D cos(θ − φ − π)... written with the angle of
-  // p − e.c relative to the direction from e.c to ck
+  // along the circle, |p − ck|² = r² + D² − 2 r D cos(θ − ψ), ψ the
+  // direction w from e.c towards ck; allowed: rin² <= |p − ck|² <= rout²,
+  // i.e. cos_lo <= cos(θ − ψ) <= cos_hi, i.e. amin <= |θ − ψ| <= amax
   const double base = r * r + D * D;
   const double k2 = 2.0 * r * D;
-  // along the circle, |p − ck|² = base − k2 cos(θ − ψ) with ψ the direction
-  // from e.c towards ck
-  const double psi = phi + pi;
-  // allowed: rin² <= base − k2 cos <= rout²  ⇔  (base − rout²)/k2 <= cos <= (base − rin²)/k2
   const double cos_lo = (base - rout * rout) / k2;
   const double cos_hi = (base - rin * rin) / k2;
-  if (cos_lo > 1.0 || cos_hi < -1.0) return;
-  // cos(x) <= cos_hi ⇔ |x| >= acos(cos_hi) (x in [-π, π]); cos(x) >= cos_lo ⇔ |x| <= acos(cos_lo)
-  const double amin = cos_hi >= 1.0 ? 0.0 : std::acos(std::max(-1.0, cos_hi));
-  const double amax = cos_lo <= -1.0 ? pi : std::acos(std::min(1.0, cos_lo));
-  if (amin > amax) return;
-  // allowed relative angles: [amin, amax] and [-amax, -amin]
-  const double bands[2][2] = {{psi + amin, psi + amax}, {psi - amax, psi - amin}};
-  if (amin <= 0.0) {
-    // the two bands join into [−amax, amax]
-    const double lo = psi - amax, hi = psi + amax;
-    for (int k = -2; k <= 2; ++k) push(std::max(e.ua, lo + k * two_pi), std::min(e.ub, hi + k * two_pi));
-    return;
+  if (cos_lo > 1.0 || cos_hi < -1.0 || cos_lo > cos_hi) return;
+  const Vec2 w = -dc / D, wn = geometry::perp_left(w);
+  // the unit direction at relative angle ±acos(cs)
+  auto at = [&](double cs, double sign) {
+    const double sn = std::sqrt(std::max(0.0, 1.0 - cs * cs));
+    return Vec2(cs * w + sign * sn * wn);
+  };
+  // the band of directions from va to vb (CCW), intersected with e's range
+  auto push_band = [&](const Vec2& va, const Vec2& vb, bool small) {
+    double lo, hi;
+    pang_range(va, vb, small, lo, hi);
+    const Vec2 qa = e.c + r * va, qb = e.c + r * vb;
+    for (int k = -2; k <= 2; ++k) {
+      const double a = lo + 4.0 * k, b = hi + 4.0 * k;
+      if (b <= e.ua || a >= e.ub) continue;
+      push_arc(a > e.ua ? a : e.ua, a > e.ua ? qa : e.pa, b < e.ub ? b : e.ub, b < e.ub ? qb : e.pb);
+    }
+  };
+  if (cos_hi >= 1.0 && cos_lo <= -1.0) {
+    push(e.ua, e.ub);
+  } else if (cos_hi >= 1.0) {
+    // no part within rin: the one band |θ − ψ| <= amax
+    push_band(at(cos_lo, -1.0), at(cos_lo, 1.0), cos_lo > 0.0);
+  } else if (cos_lo <= -1.0) {
+    // all within rout: the band amin <= θ − ψ <= 2π − amin
+    push_band(at(cos_hi, 1.0), at(cos_hi, -1.0), cos_hi < 0.0);
+  } else {
+    // two bands, each less than a half turn
+    push_band(at(cos_lo, -1.0), at(cos_hi, -1.0), true);
+    push_band(at(cos_hi, 1.0), at(cos_lo, 1.0), true);
   }
-  if (amax >= pi) {
-    const double lo = psi + amin, hi = psi + two_pi - amin;
-    for (int k = -2; k <= 2; ++k) push(std::max(e.ua, lo + k * two_pi), std::min(e.ub, hi + k * two_pi));
-    return;
-  }
-  for (const auto& bd : bands)
-    for (int k = -2; k <= 2; ++k)
-      push(std::max(e.ua, bd[0] + k * two_pi), std::min(e.ub, bd[1] + k * two_pi));
 }
 
 void FrontSolver::add_sweep(const Sweep& sw, int owner) {
@@ -198,14 +223,15 @@ void FrontSolver::add_sweep(const Sweep& sw, int owner) {
       e.arc = true;
       e.c = sw.q;
       e.r = rho;
-      e.ua = -pi;
-      e.ub = pi;
+      e.ua = -2.0;
+      e.ub = 2.0;
+      e.pa = e.pb = sw.q + Vec2(-rho, 0.0);
       tmp_.push_back(e);
       return;
     }
     const Vec2 u = d / len;
     const Vec2 n = geometry::perp_left(u);
-    const double th = std::atan2(u.y(), u.x());
+    const double th = pang(u);
     Elem s = e;
     s.p0 = sw.p - rho * n;
     s.p1 = sw.q - rho * n;
@@ -217,32 +243,39 @@ void FrontSolver::add_sweep(const Sweep& sw, int owner) {
     a.arc = true;
     a.r = rho;
     a.c = sw.q;
-    a.ua = th - pi / 2;
-    a.ub = th + pi / 2;
+    a.ua = th - 1.0;
+    a.ub = th + 1.0;
     a.pa = sw.q - rho * n;
     a.pb = sw.q + rho * n;
-    a.has_s = true;  // ends known (reset when clipped)
     if (sw.front_cap) tmp_.push_back(a);
     a.c = sw.p;
-    a.ua = th + pi / 2;
-    a.ub = th + 3 * pi / 2;
+    a.ua = th + 1.0;
+    a.ub = th + 3.0;
     a.pa = sw.p + rho * n;
     a.pb = sw.p - rho * n;
     if (sw.rear_cap) tmp_.push_back(a);
     return;
   }
-  const double a1 = sw.a0 + sw.sweep;
-  const double lo = std::min(sw.a0, a1), hi = std::max(sw.a0, a1);
+  const bool small = std::abs(sw.sweep) < geometry::pi;
+  double lo, hi;
+  if (sw.sweep >= 0.0) pang_range(sw.e0, sw.e1, small, lo, hi);
+  else pang_range(sw.e1, sw.e0, small, lo, hi);
+  const Vec2& e_lo = sw.sweep >= 0.0 ? sw.e0 : sw.e1;
+  const Vec2& e_hi = sw.sweep >= 0.0 ? sw.e1 : sw.e0;
   Elem o = e;
   o.arc = true;
   o.c = sw.o;
   o.r = sw.r + rho;
   o.ua = lo;
   o.ub = hi;
+  o.pa = sw.o + o.r * e_lo;
+  o.pb = sw.o + o.r * e_hi;
   tmp_.push_back(o);
   if (sw.r > rho) {
     o.r = sw.r - rho;
     o.dir = 1;
+    o.pa = sw.o + o.r * e_lo;
+    o.pb = sw.o + o.r * e_hi;
     tmp_.push_back(o);
   }
   Elem cap = e;
@@ -251,13 +284,17 @@ void FrontSolver::add_sweep(const Sweep& sw, int owner) {
   cap.r = rho;
   for (int end = 0; end < 2; ++end) {
     if ((end == 1 && !sw.front_cap) || (end == 0 && !sw.rear_cap)) continue;
-    const double ang = end == 0 ? sw.a0 : a1;
+    const Vec2& radial = end == 0 ? sw.e0 : sw.e1;
+    const double ang = pang(radial);
     cap.c = end == 0 ? sw.p : sw.q;
     cap.ua = ang;
-    cap.ub = ang + pi;
+    cap.ub = ang + 2.0;
+    cap.pa = cap.c + rho * radial;
+    cap.pb = cap.c - rho * radial;
     tmp_.push_back(cap);
-    cap.ua = ang + pi;
-    cap.ub = ang + two_pi;
+    cap.ua = ang + 2.0;
+    cap.ub = ang + 4.0;
+    std::swap(cap.pa, cap.pb);
     tmp_.push_back(cap);
   }
   // lines through the arc centre at the end angles split the caps where they
@@ -307,7 +344,7 @@ void FrontSolver::intersect(int i, int j, bool stock_pair) {
       if (t < S.ua || t > S.ub) continue;
       const Vec2 p = S.p0 + t * d;
       if (!maybe_in_range(C, p)) continue;
-      const double th = norm_into(std::atan2(p.y() - C.c.y(), p.x() - C.c.x()), C.ua);
+      const double th = pang_from(p - C.c, C.ua);
       if (th > C.ub) continue;
       if (A.arc) {
         ua[nh] = th;
@@ -332,8 +369,8 @@ void FrontSolver::intersect(int i, int j, bool stock_pair) {
     const Vec2 off = geometry::perp_left(ex) * h;
     for (const Vec2& p : {Vec2(m + off), Vec2(m - off)}) {
       if (!maybe_in_range(A, p) || !maybe_in_range(B, p)) continue;
-      const double ta = norm_into(std::atan2(p.y() - A.c.y(), p.x() - A.c.x()), A.ua);
-      const double tb = norm_into(std::atan2(p.y() - B.c.y(), p.x() - B.c.x()), B.ua);
+      const double ta = pang_from(p - A.c, A.ua);
+      const double tb = pang_from(p - B.c, B.ua);
       if (ta > A.ub || tb > B.ub) continue;
       ua[nh] = ta;
       ub[nh] = tb;
@@ -346,7 +383,7 @@ void FrontSolver::intersect(int i, int j, bool stock_pair) {
     if (stock_pair) {
       // j is the stock edge; label the crossing on i
       if (!B.arc && ub[k] >= 1.0) continue;  // half-open stock edges
-      const Vec2 tau = A.tangent(ua[k]);
+      const Vec2 tau = A.arc ? geometry::perp_left(pt[k] - A.c) : Vec2(A.p1 - A.p0);
       const Vec2 eb = B.p1 - B.p0;
       sp_.push_back({i, ua[k], static_cast<signed char>(cross(eb, tau) > 0.0 ? 1 : -1), pt[k]});
       sp_.push_back({j, ub[k], 0, pt[k]});
@@ -375,15 +412,16 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     e.arc = true;
     e.c = c1;
     e.r = rho_s;
-    e.ua = -pi;
-    e.ub = pi;
+    e.ua = -2.0;
+    e.ub = 2.0;
+    e.pa = e.pb = c1 + Vec2(-rho_s, 0.0);
     e.owner = 0;
     tmp_.push_back(e);
   } else {
     const Vec2 d = c1 - c0;
     const Vec2 u = d / d.norm();
     const Vec2 nn = geometry::perp_left(u);
-    const double th = std::atan2(u.y(), u.x());
+    const double th = pang(u);
     Elem s;
     s.owner = 0;
     s.p0 = c0 - rho_s * nn;
@@ -397,11 +435,10 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     a.arc = true;
     a.c = c1;
     a.r = rho_s;
-    a.ua = th - pi / 2;
-    a.ub = th + pi / 2;
+    a.ua = th - 1.0;
+    a.ub = th + 1.0;
     a.pa = c1 - rho_s * nn;
     a.pb = c1 + rho_s * nn;
-    a.has_s = true;  // ends known
     tmp_.push_back(a);
   }
   for (Elem& e : tmp_) add_clipped(e, c1, 0.0, 1e300);  // Σ lies in the annulus by construction
@@ -529,8 +566,9 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     const Vec2& pb = p.pb;
     double c2;
     if (e.arc) {
-      c2 = e.r * e.r * (p.b - p.a) + cross(e.c - o, pb - pa);
-      if (e.owner == 0) res.contact += e.r * (p.b - p.a);
+      const double turn = arc_turn(pa - e.c, pb - e.c, p.b - p.a);
+      c2 = e.r * e.r * turn + cross(e.c - o, pb - pa);
+      if (e.owner == 0) res.contact += e.r * turn;
     } else {
       c2 = cross(pa - o, pb - o);
     }

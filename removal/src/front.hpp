@@ -6,8 +6,32 @@
 
 namespace glassgrind::removal::detail {
 
+/// Pseudo-angle of a direction v ≠ 0: a strictly increasing function of its
+/// angle with values in [0, 4), exactly 0, 1, 2, 3 on the +x, +y, −x, −y
+/// axes, with pang(−v) = pang(v) + 2 and pang(perp_left(v)) = pang(v) + 1
+/// (mod 4) to the last bit. The front solver parametrises arcs by it, so it
+/// needs no trigonometry except one atan2 per piece of F's boundary.
+inline double pang(const Vec2& v) {
+  const double x = v.x(), y = v.y();
+  if (y >= 0.0) return x > 0.0 ? y / (x + y) : 1.0 + (-x) / (y - x);
+  return x < 0.0 ? 2.0 + (-y) / (-x - y) : 3.0 + x / (x - y);
+}
+/// A direction (not unit) whose pseudo-angle is p, for any real p.
+inline Vec2 pang_dir(double p) {
+  const double q = p - 4.0 * std::floor(0.25 * p);
+  const int k = std::min(3, static_cast<int>(q));
+  const double t = q - k;
+  switch (k) {
+    case 0: return {1.0 - t, t};
+    case 1: return {-t, 1.0 - t};
+    case 2: return {t - 1.0, -t};
+    default: return {t, t - 1.0};
+  }
+}
+
 /// One boundary curve: a segment p0 + u (p1 − p0), u ∈ [ua, ub], or an arc
-/// c + r (cos u, sin u), u ∈ [ua, ub] (CCW). dir = −1 traverses it backwards.
+/// c + r·dir(u), u ∈ [ua, ub] (CCW) with u the pseudo-angle (pang).
+/// dir = −1 traverses it backwards.
 struct Elem {
   Vec2 p0 = Vec2::Zero(), p1 = Vec2::Zero();
   Vec2 c = Vec2::Zero();
@@ -24,10 +48,7 @@ struct Elem {
   Box box;
   Vec2 pa = Vec2::Zero(), pb = Vec2::Zero();  ///< points at ua and ub
   Vec2 point(double u) const {
-    return arc ? Vec2(c + r * geometry::unit(u)) : Vec2(p0 + u * (p1 - p0));
-  }
-  Vec2 tangent(double u) const {
-    return arc ? Vec2(-std::sin(u), std::cos(u)) : Vec2(p1 - p0);
+    return arc ? Vec2(c + r * pang_dir(u).normalized()) : Vec2(p0 + u * (p1 - p0));
   }
 };
 
@@ -67,10 +88,10 @@ class FrontSolver {
         towards = nearest(centre) - centre;
       }
       if (towards.squaredNorm() == 0.0) continue;
-      double t = std::atan2(towards.y(), towards.x()) - p.a;
-      t -= geometry::two_pi * std::floor(t / geometry::two_pi);
+      double t = pang(towards) - p.a;
+      t -= 4.0 * std::floor(0.25 * t);
       if (p.a + t < p.b) {
-        const Vec2 y = e.point(p.a + t);
+        const Vec2 y = e.c + e.r * towards.normalized();
         g.add((y - nearest(y)).norm());
       }
     }

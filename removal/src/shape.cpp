@@ -61,9 +61,56 @@ double ring_area(const Ring& r) {
 }
 
 namespace {
-struct Station {
-  double s;
-  Vec2 p, t, n;
+/// The deviation stations along the part contour: every segment split into
+/// equal steps of at most deviation_spacing_mm, generated one by one (55,000
+/// on the curtain wall: storing them cost more in first-touch page faults
+/// than computing them).
+class Stations {
+ public:
+  explicit Stations(const geometry::Contour& part) : part_(part) {}
+  std::size_t count() const {
+    std::size_t n = 0;
+    for (const Segment& seg : part_.segments) n += steps(seg);
+    return n;
+  }
+  /// Calls fn(s, p, t) for every station: arc length from the contour's
+  /// start, point, unit tangent.
+  template <class Fn>
+  void each(Fn&& fn) const {
+    double s0 = 0.0;
+    for (const Segment& seg : part_.segments) {
+      const double len = seg.length_mm();
+      const int n = steps(seg);
+      const Vec2 line_t = seg.is_line() ? seg.tangent_at(0.0) : Vec2::Zero();
+      for (int i = 0; i < n; ++i) {
+        const double s = len * i / n;
+        if (seg.is_line()) {
+          fn(s0 + s, seg.point_at(s), line_t);
+        } else {
+          const Vec2 radial = geometry::unit(seg.angle_at(s));
+          fn(s0 + s, Vec2(seg.center + seg.radius_mm * radial),
+             seg.ccw() ? geometry::perp_left(radial) : geometry::perp_right(radial));
+        }
+      }
+      s0 += len;
+    }
+  }
+  /// The unit tangent at arc length s from the contour's start.
+  Vec2 tangent_at(double s) const {
+    double s0 = 0.0;
+    for (const Segment& seg : part_.segments) {
+      const double len = seg.length_mm();
+      if (s < s0 + len) return seg.tangent_at(s - s0);
+      s0 += len;
+    }
+    return part_.segments.empty() ? Vec2(1.0, 0.0) : part_.segments.back().tangent_at(part_.segments.back().length_mm());
+  }
+
+ private:
+  static int steps(const Segment& seg) {
+    return std::max(1, static_cast<int>(std::ceil(seg.length_mm() / deviation_spacing_mm)));
+  }
+  const geometry::Contour& part_;
 };
 
 /// Least-squares slope of y over x.
@@ -111,43 +158,34 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
   stree.build(sb);
 
   // stations along the contour
-  std::vector<Station> st;
-  double s0 = 0.0;
-  for (const Segment& seg : wp.part.segments) {
-    const double len = seg.length_mm();
-    const int n = std::max(1, static_cast<int>(std::ceil(len / deviation_spacing_mm)));
-    for (int i = 0; i < n; ++i) {
-      const double s = len * i / n;
-      const Vec2 t = seg.tangent_at(s);
-      st.push_back({s0 + s, seg.point_at(s), t, geometry::perp_right(t)});
-    }
-    s0 += len;
-  }
-  const double total_len = s0;
+  const Stations stations(wp.part);
+  fs.deviation.reserve(stations.count());
+  double total_len = 0.0;
+  for (const Segment& seg : wp.part.segments) total_len += seg.length_mm();
 
   std::vector<std::pair<double, bool>> hits;
-  fs.deviation.reserve(st.size());
-  for (const Station& q : st) {
+  stations.each([&](double station_s, const Vec2& p, const Vec2& t) {
+    const Vec2 n = geometry::perp_right(t);  // outward
     DeviationSample d;
-    d.s_mm = q.s;
-    d.p = q.p;
+    d.s_mm = station_s;
+    d.p = p;
     // undercut
-    const Vec2 end = q.p + undercut_ray_mm * q.n;
+    const Vec2 end = p + undercut_ray_mm * n;
     Box rb;
-    rb.add(q.p);
+    rb.add(p);
     rb.add(end);
     hits.clear();
     etree.query([&](const Box& b) { return b.intersects(rb); },
                 [&](int i) {
                   const Edge& e = edges[static_cast<std::size_t>(i)];
                   const Vec2 ed = e.b - e.a;
-                  const double den = cross(q.n, ed);
+                  const double den = cross(n, ed);
                   if (den == 0.0) return;
-                  const Vec2 w = e.a - q.p;
+                  const Vec2 w = e.a - p;
                   const double lam = cross(w, ed) / den;  // along the ray
-                  const double mu = cross(w, q.n) / den;  // along the edge
+                  const double mu = cross(w, n) / den;  // along the edge
                   if (lam < -1e-12 || lam > undercut_ray_mm || mu < 0.0 || mu >= 1.0) return;
-                  hits.push_back({std::max(lam, 0.0), cross(ed, q.n) > 0.0});
+                  hits.push_back({std::max(lam, 0.0), cross(ed, n) > 0.0});
                 });
     std::sort(hits.begin(), hits.end());
     double under = 0.0;
@@ -168,13 +206,13 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
     d.undercut_mm = under;
     // overcut
     double dmin = 1e300;
-    stree.query([&](const Box& b) { return b.contains(q.p); },
-                [&](int i) { dmin = std::min(dmin, sweeps[static_cast<std::size_t>(i)].core_distance(q.p)); });
+    stree.query([&](const Box& b) { return b.contains(p); },
+                [&](int i) { dmin = std::min(dmin, sweeps[static_cast<std::size_t>(i)].core_distance(p)); });
     d.overcut_mm = std::max(0.0, wp.R - dmin);
     fs.max_undercut_mm = std::max(fs.max_undercut_mm, d.undercut_mm);
     fs.max_overcut_mm = std::max(fs.max_overcut_mm, d.overcut_mm);
     fs.deviation.push_back(d);
-  }
+  });
   fs.remaining_rings = std::move(remaining);
 
   // corners
@@ -190,6 +228,7 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
     }
     std::size_t iq = 0;
     double best = 1e300;
+    const std::vector<DeviationSample>& st = fs.deviation;
     for (std::size_t i = 0; i < st.size(); ++i) {
       const double dq = (st[i].p - tip.q).norm();
       if (dq < best) {
@@ -200,14 +239,14 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
         cs.max_undercut_mm = std::max(cs.max_undercut_mm, fs.deviation[i].undercut_mm);
     }
     Vec2 in_dir = tip.in_dir, out_dir = tip.out_dir;
-    if (in_dir.norm() < 0.5 && !st.empty()) in_dir = st[(iq + st.size() - 1) % st.size()].t;
-    if (out_dir.norm() < 0.5 && !st.empty()) out_dir = st[iq].t;
+    if (in_dir.norm() < 0.5 && !st.empty()) in_dir = stations.tangent_at(st[(iq + st.size() - 1) % st.size()].s_mm);
+    if (out_dir.norm() < 0.5 && !st.empty()) out_dir = stations.tangent_at(st[iq].s_mm);
     in_dir.normalize();
     out_dir.normalize();
     std::vector<double> xi, yi, xo, yo;
-    const double sq_ = st.empty() ? 0.0 : st[iq].s;
+    const double sq_ = st.empty() ? 0.0 : st[iq].s_mm;
     for (std::size_t i = 0; i < st.size(); ++i) {
-      double ds = st[i].s - sq_;
+      double ds = st[i].s_mm - sq_;
       if (ds > total_len / 2) ds -= total_len;
       if (ds < -total_len / 2) ds += total_len;
       if (-ds >= angle_fit_from_mm && -ds <= angle_fit_to_mm) {
