@@ -96,6 +96,12 @@ struct Sweep {
     return s;
   }
   static Sweep arc(const Vec2& o, double r, double a0, double sweep, double rho) {
+    return arc(o, r, a0, sweep, geometry::unit(a0), geometry::unit(a0 + sweep), rho);
+  }
+  /// The same with the unit directions e0 = unit(a0), e1 = unit(a0 + sweep)
+  /// already known.
+  static Sweep arc(const Vec2& o, double r, double a0, double sweep, const Vec2& e0, const Vec2& e1,
+                   double rho) {
     Sweep s;
     s.is_arc = true;
     s.o = o;
@@ -103,10 +109,10 @@ struct Sweep {
     s.a0 = a0;
     s.sweep = sweep;
     s.rho = rho;
-    s.e0 = geometry::unit(a0);
-    s.e1 = geometry::unit(a0 + sweep);
-    s.p = o + r * s.e0;
-    s.q = o + r * s.e1;
+    s.e0 = e0;
+    s.e1 = e1;
+    s.p = o + r * e0;
+    s.q = o + r * e1;
     return s;
   }
   /// True if angle psi (about o) lies within the arc's range.
@@ -319,6 +325,7 @@ class PathRecorder {
     bool is_arc = false;
     Vec2 o = Vec2::Zero();
     double r = 0.0, a0 = 0.0, sweep = 0.0;  ///< arc, from sample first to sample last
+    Vec2 e0 = Vec2::Zero();                 ///< arc: unit(a0)
   };
   /// Adds a sample; returns the index of a piece that this closed, or -1.
   int add(const Vec2& c);
@@ -326,6 +333,8 @@ class PathRecorder {
   const std::vector<Piece>& closed() const { return closed_; }
   /// The swept region of closed piece i (its radius field to be set by the caller).
   const Sweep& closed_sweep(int i) const { return closed_sweeps_[static_cast<std::size_t>(i)]; }
+  /// The bounding box of closed piece i's path (Sweep::core_box, kept).
+  const Box& closed_core_box(int i) const { return closed_boxes_[static_cast<std::size_t>(i)]; }
   const Piece& current() const { return cur_; }
   bool has_samples() const { return !samples_.empty(); }
   /// The swept region of a closed piece.
@@ -347,6 +356,7 @@ class PathRecorder {
   std::vector<Vec2> samples_;
   std::vector<Piece> closed_;
   std::vector<Sweep> closed_sweeps_;
+  std::vector<Box> closed_boxes_;
   Piece cur_;
   int fit_n_ = 0;  ///< samples in the piece at its last refit
 };

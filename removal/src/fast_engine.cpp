@@ -187,7 +187,7 @@ class FastEngine final : public Engine {
         if (stock_.inside(c)) all.add(Box{c.x() - R, c.y() - R, c.x() + R, c.y() + R});
         geo_.fill(c, m);
         const FrontResult fr = solver_.solve(c, c, true, rho_s, ex_, cand_, 0.0, R + annulus_margin_mm,
-                                             stock_, all.inflated(R), 0.0, R);
+                                             stock_, all.inflated(R));
         record(m, fr, 0.0);
         path_.add(c);
         prev_ = c;
@@ -233,11 +233,9 @@ class FastEngine final : public Engine {
                 ex_.end());
       const double rin = R + eps_mm - s - annulus_margin_mm;
       const double rout = std::sqrt(rho_s * rho_s + s * s) + annulus_margin_mm;
-      const double drift = (c - ref_).norm();
       geo_.fill(c, m);
       select_near(c, rin, rout);
-      const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, near_, rin, rout, stock_, roi_,
-                                           rin_ref_ + drift, rout_ref_ - drift);
+      const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, near_, rin, rout, stock_, roi_);
       record(m, fr, s);
       const std::size_t nclosed = path_.closed().size();
       path_.add(c);
@@ -296,13 +294,11 @@ class FastEngine final : public Engine {
     const double R = wp_.R;
     have_ref_ = true;
     ref_ = c;
-    s_cap_ = std::max(2.0 * s, 0.02);
-    // wide enough that a circle of radius ~R_T within s_cap of the wheel
-    // centre needs no clipping
-    const double rin = std::max(0.0, R - 2.0 * s_cap_ - refresh_mm - 1e-6);
-    const double rout = R + 2.0 * s_cap_ + refresh_mm + 1e-6;
-    rin_ref_ = rin;
-    rout_ref_ = rout;
+    s_cap_ = std::max(1.5 * s, 0.02);
+    // every cycle's annulus until the next refresh (step s <= s_cap, centre
+    // within refresh_mm of c) lies in this one
+    const double rin = std::max(0.0, R - s_cap_ - refresh_mm - 1e-6);
+    const double rout = std::sqrt(R * R + s_cap_ * s_cap_) + refresh_mm + 1e-6;
     cand_.clear();
     roi_ = Box{};
     const auto& edges = stock_.edges();
@@ -356,10 +352,9 @@ class FastEngine final : public Engine {
   }
 
   bool relevant_to_roi(int piece) const {
-    if (roi_.empty()) return false;
+    if (roi_.empty() || !path_.closed_core_box(piece).inflated(wp_.R + 1e-6).intersects(roi_)) return false;
     Sweep w = path_.closed_sweep(piece);
     w.rho = wp_.R;
-    if (!w.box().inflated(1e-6).intersects(roi_)) return false;
     return PathRecorder::core_box_distance(w, roi_) <= wp_.R + 1e-6;
   }
 
@@ -576,7 +571,6 @@ class FastEngine final : public Engine {
   Box roi_;
   Vec2 ref_ = Vec2::Zero();
   double s_cap_ = 0.0;
-  double rin_ref_ = 0.0, rout_ref_ = 0.0;
   bool have_ref_ = false;
   bool started_ = false;
   Vec2 prev_ = Vec2::Zero();

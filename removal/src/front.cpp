@@ -398,14 +398,12 @@ void FrontSolver::intersect(int i, int j, bool stock_pair) {
 FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, double rho_s,
                                const std::vector<Sweep>& ex, const std::vector<Edge>& stock,
                                double rin, double rout, const StockIndex& locator,
-                               const Box& roi, double safe_in, double safe_out) {
+                               const Box& roi) {
   el_.clear();
   sp_.clear();
   pc_.clear();
   tmp_.clear();
   roi_ = roi;
-  safe_in_ = safe_in;
-  safe_out_ = safe_out;
   // Σ
   if (first) {
     Elem e;

@@ -63,13 +63,11 @@ class FrontSolver {
  public:
   /// Σ: the stadium from c0 to c1 (c0 == c1 for the first cycle: a disc) of
   /// radius rho_sigma; ex: the exclusion regions (union); stock: candidate
-  /// stock edges (stock on the left) covering the annulus rin..rout about c1,
-  /// and indeed the wider annulus safe_in..safe_out (an element wholly inside
-  /// that needs no clipping); roi: a box that contains stock ∩ annulus.
+  /// stock edges (stock on the left) covering the annulus rin..rout about c1;
+  /// roi: a box that contains stock ∩ annulus.
   FrontResult solve(const Vec2& c0, const Vec2& c1, bool first, double rho_sigma,
                     const std::vector<Sweep>& ex, const std::vector<Edge>& stock, double rin,
-                    double rout, const StockIndex& locator, const Box& roi,
-                    double safe_in, double safe_out);
+                    double rout, const StockIndex& locator, const Box& roi);
   /// a_e of the last solve's region F (see DepthGauge): the spread of the
   /// distance to the part over F's vertices and, on each arc piece, the
   /// point nearest the part (in the direction from the arc's centre to the
@@ -119,7 +117,6 @@ class FrontSolver {
   std::vector<Split> sp_;
   std::vector<Piece> pc_;
   Box roi_;
-  double safe_in_ = 0.0, safe_out_ = 0.0;
 };
 
 }  // namespace glassgrind::removal::detail

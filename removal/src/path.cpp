@@ -150,6 +150,13 @@ double sweep_between(const Vec2& o, const Vec2& a, const Vec2& c, bool ccw) {
   return ccw ? geometry::wrap_two_pi(t) : -geometry::wrap_two_pi(-t);
 }
 
+/// The signed sweep from the angle of a to that of c about o, for sweeps
+/// known to lie within a half turn (a piece's, at most max_piece_sweep_rad).
+double short_sweep(const Vec2& o, const Vec2& a, const Vec2& c) {
+  const Vec2 u = a - o, w = c - o;
+  return std::atan2(cross(u, w), u.dot(w));
+}
+
 /// Smallest arc radius fitted to three samples; tighter turns are corners.
 constexpr double min_piece_radius_mm = 1.0;
 }  // namespace
@@ -165,9 +172,11 @@ bool PathRecorder::fits(const Vec2& c) const {
     return std::abs(cross(u, c - a)) <= piece_fit_tolerance_mm && (c - b).dot(u) > 0.0;
   }
   if (std::abs((c - cur_.o).norm() - cur_.r) > piece_fit_tolerance_mm) return false;
-  const bool ccw = cur_.sweep > 0.0;
-  const double sw = sweep_between(cur_.o, a, c, ccw);
-  return std::abs(sw) > std::abs(cur_.sweep) && std::abs(sw) <= max_piece_sweep_rad;
+  // c goes on beyond b, within a quarter turn (max_piece_sweep_rad) of a
+  static_assert(max_piece_sweep_rad == geometry::pi / 2);
+  const double sg = cur_.sweep > 0.0 ? 1.0 : -1.0;
+  const Vec2 ua = a - cur_.o, uc = c - cur_.o;
+  return sg * cross(b - cur_.o, uc) > 0.0 && sg * cross(ua, uc) > 0.0 && ua.dot(uc) >= 0.0;
 }
 
 void PathRecorder::refit() {
@@ -181,6 +190,7 @@ void PathRecorder::refit() {
   cur_.o = o;
   cur_.r = r;
   cur_.a0 = std::atan2(a.y() - o.y(), a.x() - o.x());
+  cur_.e0 = unit(cur_.a0);
   cur_.sweep = sweep_between(o, a, c, ccw);
   fit_n_ = cur_.last - cur_.first + 1;
 }
@@ -207,8 +217,7 @@ int PathRecorder::add(const Vec2& c) {
       if (cur_.last - cur_.first + 1 >= 2 * fit_n_) {
         refit();
       } else {
-        cur_.sweep = sweep_between(cur_.o, samples_[static_cast<std::size_t>(cur_.first)], c,
-                                   cur_.sweep > 0.0);
+        cur_.sweep = short_sweep(cur_.o, samples_[static_cast<std::size_t>(cur_.first)], c);
       }
     }
     return -1;
@@ -279,6 +288,7 @@ void PathRecorder::close(Piece done) {
   }
   closed_.push_back(done);
   closed_sweeps_.push_back(sweep_of(done, 0.0));
+  closed_boxes_.push_back(closed_sweeps_.back().core_box());
 }
 
 Sweep PathRecorder::sweep_of(const Piece& pc, double rho) const {
@@ -307,8 +317,8 @@ void PathRecorder::current_exclusions(std::vector<Sweep>& out, double rho_step,
   const Vec2& P = samples_[static_cast<std::size_t>(b - 1)];
   out.push_back(Sweep::segment(P, B, rho_step));
   if (b - 1 > a) {
-    const double sw = sweep_between(cur_.o, A, P, cur_.sweep > 0.0);
-    Sweep older = Sweep::arc(cur_.o, cur_.r, cur_.a0, sw, rho_older);
+    const double sw = short_sweep(cur_.o, A, P);
+    Sweep older = Sweep::arc(cur_.o, cur_.r, cur_.a0, sw, cur_.e0, (P - cur_.o).normalized(), rho_older);
     older.front_cap = rho_step < rho_older;  // else the last step's stadium contains it
     older.p = A;  // exactly the piece's first sample (it lies on the fitted circle)
     out.push_back(older);
