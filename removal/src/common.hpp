@@ -329,7 +329,8 @@ class PathRecorder {
   };
   /// Adds a sample; returns the index of a piece that this closed, or -1.
   int add(const Vec2& c);
-  const std::vector<Vec2>& samples() const { return samples_; }
+  /// Sample i (global index): only the current piece's samples are kept.
+  const Vec2& sample(int i) const { return samples_[static_cast<std::size_t>(i - base_)]; }
   const std::vector<Piece>& closed() const { return closed_; }
   /// The swept region of closed piece i (its radius field to be set by the caller).
   const Sweep& closed_sweep(int i) const { return closed_sweeps_[static_cast<std::size_t>(i)]; }
@@ -337,7 +338,7 @@ class PathRecorder {
   const Box& closed_core_box(int i) const { return closed_boxes_[static_cast<std::size_t>(i)]; }
   const Piece& current() const { return cur_; }
   bool has_samples() const { return !samples_.empty(); }
-  /// The swept region of a closed piece.
+  /// The swept region of a closed piece, or of the current one.
   Sweep sweep_of(const Piece& p, double rho) const;
   /// Every swept region of the whole path, current piece included.
   std::vector<Sweep> all_sweeps(double rho) const;
@@ -353,7 +354,11 @@ class PathRecorder {
   bool try_start(const Vec2& c);
   void close(Piece done);
   void refit();
+  int count() const { return base_ + static_cast<int>(samples_.size()); }
+  /// The samples from index base_ on (earlier ones, of closed pieces, are
+  /// dropped: a whole run's samples cost megabytes of first-touch page faults).
   std::vector<Vec2> samples_;
+  int base_ = 0;
   std::vector<Piece> closed_;
   std::vector<Sweep> closed_sweeps_;
   std::vector<Box> closed_boxes_;

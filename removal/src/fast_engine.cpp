@@ -220,7 +220,7 @@ class FastEngine final : public Engine {
       const bool prev_present = !relevant_.empty() && relevant_.back() == ncl - 1;
       if (prev_present)
         for (std::size_t i = first_current; i < ex_.size(); ++i)
-          if (ex_[i].p == path_.samples()[static_cast<std::size_t>(path_.current().first)])
+          if (ex_[i].p == path_.sample(path_.current().first))
             ex_[i].rear_cap = false;
       // exclusions that cannot reach the part of Σ_k outside the disc at
       // prev_ (which the last step's stadium, radius R + ε, contains) go

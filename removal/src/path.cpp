@@ -162,8 +162,8 @@ constexpr double min_piece_radius_mm = 1.0;
 }  // namespace
 
 bool PathRecorder::fits(const Vec2& c) const {
-  const Vec2& a = samples_[static_cast<std::size_t>(cur_.first)];
-  const Vec2& b = samples_[static_cast<std::size_t>(cur_.last)];
+  const Vec2& a = sample(cur_.first);
+  const Vec2& b = sample(cur_.last);
   if (!cur_.is_arc) {
     const Vec2 d = b - a;
     const double len = d.norm();
@@ -180,9 +180,9 @@ bool PathRecorder::fits(const Vec2& c) const {
 }
 
 void PathRecorder::refit() {
-  const Vec2& a = samples_[static_cast<std::size_t>(cur_.first)];
-  const Vec2& m = samples_[static_cast<std::size_t>((cur_.first + cur_.last) / 2)];
-  const Vec2& c = samples_[static_cast<std::size_t>(cur_.last)];
+  const Vec2& a = sample(cur_.first);
+  const Vec2& m = sample((cur_.first + cur_.last) / 2);
+  const Vec2& c = sample(cur_.last);
   Vec2 o;
   double r = 0.0;
   if (!circumcircle(a, m, c, o, r)) return;
@@ -196,7 +196,11 @@ void PathRecorder::refit() {
 }
 
 int PathRecorder::add(const Vec2& c) {
-  const int k = static_cast<int>(samples_.size());
+  const int k = count();
+  if (const int drop = cur_.first - base_; drop >= 4096 && 2 * drop >= static_cast<int>(samples_.size())) {
+    samples_.erase(samples_.begin(), samples_.begin() + drop);
+    base_ = cur_.first;
+  }
   samples_.push_back(c);
   if (k == 0) {
     cur_ = Piece{};
@@ -217,7 +221,7 @@ int PathRecorder::add(const Vec2& c) {
       if (cur_.last - cur_.first + 1 >= 2 * fit_n_) {
         refit();
       } else {
-        cur_.sweep = short_sweep(cur_.o, samples_[static_cast<std::size_t>(cur_.first)], c);
+        cur_.sweep = short_sweep(cur_.o, sample(cur_.first), c);
       }
     }
     return -1;
@@ -253,9 +257,9 @@ int PathRecorder::add(const Vec2& c) {
 
 bool PathRecorder::try_start(const Vec2& c) {
   // the current piece has two samples; c would be the third
-  const int k = static_cast<int>(samples_.size()) - 1;
-  const Vec2& a = samples_[static_cast<std::size_t>(cur_.first)];
-  const Vec2& b = samples_[static_cast<std::size_t>(cur_.last)];
+  const int k = count() - 1;
+  const Vec2& a = sample(cur_.first);
+  const Vec2& b = sample(cur_.last);
   const Vec2 u = (b - a).normalized();
   if (std::abs(cross(u, c - a)) <= piece_fit_tolerance_mm && (c - b).dot(u) > 0.0) {
     cur_.is_arc = false;
@@ -292,8 +296,8 @@ void PathRecorder::close(Piece done) {
 }
 
 Sweep PathRecorder::sweep_of(const Piece& pc, double rho) const {
-  const Vec2& a = samples_[static_cast<std::size_t>(pc.first)];
-  const Vec2& b = samples_[static_cast<std::size_t>(pc.last)];
+  const Vec2& a = sample(pc.first);
+  const Vec2& b = sample(pc.last);
   if (pc.is_arc && pc.last - pc.first >= 2) {
     const double sw = sweep_between(pc.o, a, b, pc.sweep > 0.0);
     Sweep w = Sweep::arc(pc.o, pc.r, pc.a0, sw, rho);
@@ -308,13 +312,13 @@ void PathRecorder::current_exclusions(std::vector<Sweep>& out, double rho_step,
                                       double rho_older) const {
   if (samples_.empty()) return;
   const int a = cur_.first, b = cur_.last;
-  const Vec2& A = samples_[static_cast<std::size_t>(a)];
-  const Vec2& B = samples_[static_cast<std::size_t>(b)];
+  const Vec2& A = sample(a);
+  const Vec2& B = sample(b);
   if (!cur_.is_arc || b - a < 2) {
     out.push_back(Sweep::segment(A, B, rho_step));
     return;
   }
-  const Vec2& P = samples_[static_cast<std::size_t>(b - 1)];
+  const Vec2& P = sample(b - 1);
   out.push_back(Sweep::segment(P, B, rho_step));
   if (b - 1 > a) {
     const double sw = short_sweep(cur_.o, A, P);
@@ -344,7 +348,10 @@ double PathRecorder::core_box_distance(const Sweep& w, const Box& b) {
 std::vector<Sweep> PathRecorder::all_sweeps(double rho) const {
   std::vector<Sweep> out;
   out.reserve(closed_.size() + 1);
-  for (const Piece& p : closed_) out.push_back(sweep_of(p, rho));
+  for (Sweep w : closed_sweeps_) {
+    w.rho = rho;
+    out.push_back(w);
+  }
   if (!samples_.empty()) out.push_back(sweep_of(cur_, rho));
   return out;
 }
