@@ -40,13 +40,17 @@ inline constexpr double angle_fit_from_mm = 5.0, angle_fit_to_mm = 30.0;
 
 inline double sq(double x) { return x * x; }
 
-/// Distance from x to segment [a, b].
-inline double dist_to_segment(const Vec2& x, const Vec2& a, const Vec2& b) {
+/// Squared distance from x to segment [a, b].
+inline double sq_dist_to_segment(const Vec2& x, const Vec2& a, const Vec2& b) {
   const Vec2 d = b - a;
   const double dd = d.squaredNorm();
   double t = dd > 0.0 ? (x - a).dot(d) / dd : 0.0;
   t = std::clamp(t, 0.0, 1.0);
-  return (x - (a + t * d)).norm();
+  return (x - (a + t * d)).squaredNorm();
+}
+/// Distance from x to segment [a, b].
+inline double dist_to_segment(const Vec2& x, const Vec2& a, const Vec2& b) {
+  return std::sqrt(sq_dist_to_segment(x, a, b));
 }
 
 /// a_e, the radial depth of cut, is measured in the distance to the finished
@@ -131,7 +135,19 @@ struct Sweep {
     if (rr > 0.0 && in) return std::abs(rr - r);
     return std::min((x - p).norm(), (x - q).norm());
   }
-  bool contains(const Vec2& x) const { return core_distance(x) <= rho; }
+  /// core_distance(x) <= rho, without square roots.
+  bool contains(const Vec2& x) const {
+    if (!is_arc) return sq_dist_to_segment(x, p, q) <= rho * rho;
+    const Vec2 d = x - o;
+    const double rr2 = d.squaredNorm();
+    const bool in = sweep > 0.0 ? (cross(e0, d) >= 0.0 && cross(d, e1) >= 0.0)
+                                : (cross(e0, d) <= 0.0 && cross(d, e1) <= 0.0);
+    if (rr2 > 0.0 && in) {
+      const double lo = r - rho;
+      return rr2 <= (r + rho) * (r + rho) && (lo <= 0.0 || rr2 >= lo * lo);
+    }
+    return std::min((x - p).squaredNorm(), (x - q).squaredNorm()) <= rho * rho;
+  }
   /// Bounding box of the path itself.
   Box core_box() const;
   /// Bounding box of the swept region.

@@ -496,7 +496,7 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
   // classification
   const Vec2 sc0 = c0, sc1 = c1;
   auto in_sigma = [&](const Vec2& m) {
-    return (first ? (m - sc1).norm() : dist_to_segment(m, sc0, sc1)) <= rho_s;
+    return (first ? (m - sc1).squaredNorm() : sq_dist_to_segment(m, sc0, sc1)) <= rho_s * rho_s;
   };
   std::size_t si = 0;
   for (int i = 0; i < n_all; ++i) {
