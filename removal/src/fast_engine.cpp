@@ -200,6 +200,18 @@ class FastEngine final : public Engine {
         return m;
       }
       if (!have_ref_ || (c - ref_).norm() > refresh_mm || s > s_cap_) refresh(c, s);
+      const double rin = R + eps_mm - s - annulus_margin_mm;
+      const double rout = std::sqrt(rho_s * rho_s + s * s) + annulus_margin_mm;
+      geo_.fill(c, m);
+      select_near(c, rin, rout);
+      // F lies in the annulus: if no stock edge reaches it, the annulus is
+      // all stock or none, and one point tells which (none: nothing to cut,
+      // as while the wheel is lifted off a corner tip or runs in air)
+      if (near_.empty() && !stock_.inside(c + 0.5 * (rin + rout) * ((c - prev_) / s))) {
+        record(m, FrontResult{}, s);
+        advance(c);
+        return m;
+      }
       // exclusions. Radii: the last step R + ε (the crescent's back, so the
       // perturbation costs least), the older part of the current piece
       // R + ε/2, closed pieces R + (2 + i)ε growing with age order. A disc at
@@ -231,17 +243,9 @@ class FastEngine final : public Engine {
                                  return !last_step && ahead.misses(w, R + eps_mm);
                                }),
                 ex_.end());
-      const double rin = R + eps_mm - s - annulus_margin_mm;
-      const double rout = std::sqrt(rho_s * rho_s + s * s) + annulus_margin_mm;
-      geo_.fill(c, m);
-      select_near(c, rin, rout);
       const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, near_, rin, rout, stock_, roi_);
       record(m, fr, s);
-      const std::size_t nclosed = path_.closed().size();
-      path_.add(c);
-      for (std::size_t i = nclosed; i < path_.closed().size(); ++i)
-        if (relevant_to_roi(static_cast<int>(i))) relevant_.push_back(static_cast<int>(i));
-      prev_ = c;
+      advance(c);
     } catch (const std::exception& e) {
       rethrow_at_cycle(k, c, e);
     }
@@ -259,6 +263,15 @@ class FastEngine final : public Engine {
   EngineKind kind() const override { return EngineKind::fast; }
 
  private:
+  /// Records the wheel centre c of this cycle in the path.
+  void advance(const Vec2& c) {
+    const std::size_t nclosed = path_.closed().size();
+    path_.add(c);
+    for (std::size_t i = nclosed; i < path_.closed().size(); ++i)
+      if (relevant_to_roi(static_cast<int>(i))) relevant_.push_back(static_cast<int>(i));
+    prev_ = c;
+  }
+
   void record(CycleMetrics& m, const FrontResult& fr, double s) {
     const double a = std::max(0.0, fr.area);
     removed_ += a;
