@@ -18,7 +18,10 @@
 // annular sector and two end discs for an arc. So U_(k−1) near the wheel is a
 // union of a handful of primitives: the last step (exact chord stadium), the
 // older part of the current piece, and the closed pieces that can reach the
-// wheel (found from a BVH query cached for 0.5 mm of travel).
+// wheel (found from a BVH query cached for 0.5 mm of travel). Of these, the
+// ones that provably cannot reach the part of Σ_k outside the disc at c_(k−1)
+// (StepAhead: two linear tests over a convex region) are left out; on a path
+// of curvature radius above ~1.5 R_T that is all but the last step.
 //
 // area(F_k) is then computed exactly by Green's theorem, A = ½∮(x dy − y dx),
 // over the boundary pieces of F_k (FrontSolver, front.cpp): every boundary
@@ -57,9 +60,14 @@
 // exact remainder are independent computations, so removed + remaining =
 // initial is a real check (1e-7 on the test paths).
 //
-// Cost per cycle: clipping ~10 boundary curves to the annulus, ~10 curve
-// intersections, classifying ~20 pieces; ~1 µs on a straight edge and ~2 µs
-// on a pivot arc (where all wheel circles pass through the corner point).
+// Arcs are parametrised by pseudo-angle (pang, front.hpp), so a cycle needs
+// no trigonometry beyond one atan2 per arc piece of F's boundary.
+//
+// Cost per cycle on the curtain wall: clipping ~10 boundary curves (~28 at a
+// four-arc corner) to the annulus, ~10 curve intersections, classifying ~10
+// pieces; ~0.7 µs on a straight edge, ~1.4 µs on the R 700 arcs (polygonised
+// with 0.75 mm chords: six or seven stock edges in the annulus instead of
+// three) and ~1.6 µs at the corners.
 // ──────────────────────────────────────────────────────────────────────────
 #include "engines.hpp"
 #include "front.hpp"

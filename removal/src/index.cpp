@@ -79,10 +79,10 @@ void StockIndex::build(const std::vector<Ring>& rings) {
   if (edges_.empty()) return;
   const double w = bbox_.x1 - bbox_.x0, hgt = bbox_.y1 - bbox_.y0;
   // The stock is a thin band, so most cells of the box are empty: size the
-  // grid by the edge count (~16 cells per edge, at most 4 M cells), not by
+  // grid by the edge count (~8 cells per edge, at most 4 M cells), not by
   // the box. Every zeroed page costs a page fault, and at one cell per mm²
   // a 1.3 × 1.5 m panel took 60 ms to index.
-  const double cells = std::min(4e6, 16.0 * static_cast<double>(edges_.size()) + 4096.0);
+  const double cells = std::min(4e6, 8.0 * static_cast<double>(edges_.size()) + 4096.0);
   h_ = std::max(0.25, std::sqrt(std::max(w * hgt, 1.0) / cells));
   ox_ = bbox_.x0 - h_;
   oy_ = bbox_.y0 - h_;
