@@ -212,10 +212,16 @@ class FastEngine final : public Engine {
       const double rout = std::sqrt(rho_s * rho_s + s * s) + annulus_margin_mm;
       geo_.fill(c, m);
       select_near(c, rin, rout);
-      // F lies in the annulus: if no stock edge reaches it, the annulus is
-      // all stock or none, and one point tells which (none: nothing to cut,
-      // as while the wheel is lifted off a corner tip or runs in air)
-      if (near_.empty() && !stock_.inside(c + 0.5 * (rin + rout) * ((c - prev_) / s))) {
+      // F lies in the annulus, ahead of the line through prev_ normal to the
+      // step (behind it Σ is in the disc at prev_). If no stock edge reaches
+      // that half ring, it is all stock or none, and one point tells which
+      // (none: nothing to cut, as while the wheel is lifted off a corner tip
+      // with only its rear on the ground edge, or runs in air)
+      const Vec2 u = (c - prev_) / s;
+      const bool none_ahead = std::none_of(near_.begin(), near_.end(), [&](const Edge& e) {
+        return (e.a - prev_).dot(u) >= 0.0 || (e.b - prev_).dot(u) >= 0.0;
+      });
+      if (none_ahead && !stock_.inside(c + 0.5 * (rin + rout) * u)) {
         record(m, FrontResult{}, s);
         advance(c);
         return m;

@@ -452,7 +452,33 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     }
   }
   const int n_ns = static_cast<int>(el_.size());
+  // Behind the line through c0 normal to the step, Σ lies in the disc at c0,
+  // which an exclusion (the last step's) contains: F does not reach there.
+  // A stock edge wholly behind that line can then only matter through the
+  // stock state it gives the region boundary elements that reach behind it
+  // too (the state walks along an element from crossing to crossing); one
+  // whose box meets none of theirs is left out: on an edge, the place where
+  // the wheel's rear leaves the stock band.
+  Vec2 u = Vec2::Zero();
+  reach_back_.clear();
+  if (!first) {
+    u = (c1 - c0).normalized();
+    for (int i = 0; i < n_ns; ++i) {
+      const Elem& e = el_[static_cast<std::size_t>(i)];
+      if (e.virt) continue;
+      double t = std::min((e.pa - c0).dot(u), (e.pb - c0).dot(u));
+      if (e.arc && pang_from(-u, e.ua) <= e.ub) t = std::min(t, (e.c - c0).dot(u) - e.r);
+      if (t < 0.0) reach_back_.push_back(e.box);
+    }
+  }
   for (const Edge& ed : stock) {
+    if (!first && (ed.a - c0).dot(u) < 0.0 && (ed.b - c0).dot(u) < 0.0) {
+      Box eb;
+      eb.add(ed.a);
+      eb.add(ed.b);
+      if (std::none_of(reach_back_.begin(), reach_back_.end(), [&](const Box& b) { return b.intersects(eb); }))
+        continue;
+    }
     Elem e;
     e.p0 = ed.a;
     e.p1 = ed.b;
