@@ -79,6 +79,29 @@ inline Vec2 arc_mid(const Elem& e, double a, double b, const Vec2& pa, const Vec
   }
   return e.point(0.5 * (a + b));
 }
+/// True if segment a–b meets element x (closed, to be safe at touching ends).
+bool meets(const Elem& x, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  if (!x.arc) {
+    const Vec2 dx = x.pb - x.pa;
+    const double den = cross(dx, d);
+    const Vec2 w = a - x.pa;
+    if (den == 0.0) return false;  // parallel: no crossing to miss
+    const double t = cross(w, d) / den, s = cross(w, dx) / den;
+    return t >= 0.0 && t <= 1.0 && s >= 0.0 && s <= 1.0;
+  }
+  const double A = d.squaredNorm();
+  if (A <= 0.0) return false;
+  const Vec2 f = a - x.c;
+  const double B = f.dot(d), C = f.squaredNorm() - x.r * x.r;
+  const double disc = B * B - A * C;
+  if (disc < 0.0) return false;
+  const double sq = std::sqrt(disc);
+  for (const double t : {(-B - sq) / A, (-B + sq) / A})
+    if (t >= 0.0 && t <= 1.0 && pang_from(a + t * d - x.c, x.ua) <= x.ub) return true;
+  return false;
+}
+
 /// The angle (rad) turned from direction a to direction b going CCW, for a
 /// range of pseudo-angle span in (0, 4].
 inline double arc_turn(const Vec2& a, const Vec2& b, double span) {
@@ -468,15 +491,19 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
       if (e.virt) continue;
       double t = std::min((e.pa - c0).dot(u), (e.pb - c0).dot(u));
       if (e.arc && pang_from(-u, e.ua) <= e.ub) t = std::min(t, (e.c - c0).dot(u) - e.r);
-      if (t < 0.0) reach_back_.push_back(e.box);
+      if (t < 0.0) reach_back_.push_back(i);
     }
   }
   for (const Edge& ed : stock) {
     if (!first && (ed.a - c0).dot(u) < 0.0 && (ed.b - c0).dot(u) < 0.0) {
+      // wholly behind: kept only if it meets an element that reaches behind
       Box eb;
       eb.add(ed.a);
       eb.add(ed.b);
-      if (std::none_of(reach_back_.begin(), reach_back_.end(), [&](const Box& b) { return b.intersects(eb); }))
+      if (std::none_of(reach_back_.begin(), reach_back_.end(), [&](int i) {
+            const Elem& x = el_[static_cast<std::size_t>(i)];
+            return x.box.intersects(eb) && meets(x, ed.a, ed.b);
+          }))
         continue;
     }
     Elem e;

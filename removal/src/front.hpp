@@ -116,7 +116,7 @@ class FrontSolver {
   std::vector<Elem> el_;
   std::vector<Split> sp_;
   std::vector<Piece> pc_;
-  std::vector<Box> reach_back_;  ///< boxes of the elements reaching behind c0
+  std::vector<int> reach_back_;  ///< elements reaching behind the previous centre
   Box roi_;
 };
 
