@@ -65,9 +65,11 @@
 //
 // Cost per cycle on the curtain wall: clipping ~10 boundary curves (~28 at a
 // four-arc corner) to the annulus, ~10 curve intersections, classifying ~10
-// pieces; ~0.7 µs on a straight edge, ~1.4 µs on the R 700 arcs (polygonised
+// pieces; ~0.75 µs on a straight edge, ~1.4 µs on the R 700 arcs (polygonised
 // with 0.75 mm chords: six or seven stock edges in the annulus instead of
-// three) and ~1.6 µs at the corners.
+// three) and at the corners. Stock edges wholly behind c_(k−1) are left out
+// (F cannot reach there), and a cycle whose annulus ahead of c_(k−1) meets no
+// stock edge costs one point query (the wheel lifted off a corner tip).
 // ──────────────────────────────────────────────────────────────────────────
 #include "engines.hpp"
 #include "front.hpp"
