@@ -79,8 +79,10 @@ inline Vec2 arc_mid(const Elem& e, double a, double b, const Vec2& pa, const Vec
   }
   return e.point(0.5 * (a + b));
 }
-/// True if segment a–b meets element x (closed, to be safe at touching ends).
+/// True if segment a–b may meet element x: exact up to a margin that errs
+/// towards true (crossings at the ends included, to be safe).
 bool meets(const Elem& x, const Vec2& a, const Vec2& b) {
+  constexpr double margin = 1e-9;
   const Vec2 d = b - a;
   if (!x.arc) {
     const Vec2 dx = x.pb - x.pa;
@@ -88,7 +90,7 @@ bool meets(const Elem& x, const Vec2& a, const Vec2& b) {
     const Vec2 w = a - x.pa;
     if (den == 0.0) return false;  // parallel: no crossing to miss
     const double t = cross(w, d) / den, s = cross(w, dx) / den;
-    return t >= 0.0 && t <= 1.0 && s >= 0.0 && s <= 1.0;
+    return t >= -margin && t <= 1.0 + margin && s >= -margin && s <= 1.0 + margin;
   }
   const double A = d.squaredNorm();
   if (A <= 0.0) return false;
@@ -97,8 +99,12 @@ bool meets(const Elem& x, const Vec2& a, const Vec2& b) {
   const double disc = B * B - A * C;
   if (disc < 0.0) return false;
   const double sq = std::sqrt(disc);
-  for (const double t : {(-B - sq) / A, (-B + sq) / A})
-    if (t >= 0.0 && t <= 1.0 && pang_from(a + t * d - x.c, x.ua) <= x.ub) return true;
+  for (const double t : {(-B - sq) / A, (-B + sq) / A}) {
+    if (t < -margin || t > 1.0 + margin) continue;
+    const Vec2 p = a + t * d;
+    if (pang_from(p - x.c, x.ua) <= x.ub || (p - x.pa).norm() <= margin * x.r || (p - x.pb).norm() <= margin * x.r)
+      return true;
+  }
   return false;
 }
 
