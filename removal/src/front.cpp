@@ -486,8 +486,8 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
   // A stock edge wholly behind that line can then only matter through the
   // stock state it gives the region boundary elements that reach behind it
   // too (the state walks along an element from crossing to crossing); one
-  // whose box meets none of theirs is left out: on an edge, the place where
-  // the wheel's rear leaves the stock band.
+  // that meets none of them is left out: on an edge, the place where the
+  // wheel's rear leaves the stock band.
   Vec2 u = Vec2::Zero();
   reach_back_.clear();
   if (!first) {

@@ -103,7 +103,9 @@ class Stations {
       if (s < s0 + len) return seg.tangent_at(s - s0);
       s0 += len;
     }
-    return part_.segments.empty() ? Vec2(1.0, 0.0) : part_.segments.back().tangent_at(part_.segments.back().length_mm());
+    if (part_.segments.empty()) return Vec2(1.0, 0.0);
+    const Segment& last = part_.segments.back();
+    return last.tangent_at(last.length_mm());
   }
 
  private:
