@@ -53,6 +53,25 @@ inline double dist_to_segment(const Vec2& x, const Vec2& a, const Vec2& b) {
   return std::sqrt(sq_dist_to_segment(x, a, b));
 }
 
+/// True if segment a–b provably misses the annulus rin <= |x − c| <= rout
+/// (no roots): both ends inside the inner circle, or both beyond the outer
+/// one with the segment's point nearest c beyond it too.
+inline bool segment_misses_annulus(const Vec2& a, const Vec2& b, const Vec2& c, double rin,
+                                   double rout) {
+  const Vec2 fa = a - c;
+  const double ca = fa.squaredNorm(), cb = (b - c).squaredNorm();
+  if (rin > 0.0 && ca < rin * rin && cb < rin * rin) return true;
+  if (ca <= rout * rout || cb <= rout * rout) return false;
+  const Vec2 d = b - a;
+  const double dd = d.squaredNorm(), t = fa.dot(d);
+  return t >= 0.0 || -t >= dd || t * t - dd * (ca - rout * rout) <= 0.0;
+}
+
+/// True if segment a–b lies wholly behind the line through c0 normal to u.
+inline bool wholly_behind(const Vec2& a, const Vec2& b, const Vec2& c0, const Vec2& u) {
+  return (a - c0).dot(u) < 0.0 && (b - c0).dot(u) < 0.0;
+}
+
 /// a_e, the radial depth of cut, is measured in the distance to the finished
 /// part: it is the spread of that distance over the cycle's cut F, i.e. the
 /// thickness of the layer the cycle cuts, measured normal to the part. On a

@@ -220,9 +220,8 @@ class FastEngine final : public Engine {
       // (none: nothing to cut, as while the wheel is lifted off a corner tip
       // with only its rear on the ground edge, or runs in air)
       const Vec2 u = (c - prev_) / s;
-      const bool none_ahead = std::none_of(near_.begin(), near_.end(), [&](const Edge& e) {
-        return (e.a - prev_).dot(u) >= 0.0 || (e.b - prev_).dot(u) >= 0.0;
-      });
+      const bool none_ahead = std::all_of(near_.begin(), near_.end(),
+                                          [&](const Edge& e) { return wholly_behind(e.a, e.b, prev_, u); });
       if (none_ahead && !stock_.inside(c + 0.5 * (rin + rout) * u)) {
         record(m, FrontResult{}, s);
         advance(c);
@@ -303,20 +302,8 @@ class FastEngine final : public Engine {
   /// lie in the wide ring as in the cycle's).
   void select_near(const Vec2& c, double rin, double rout) {
     near_.clear();
-    const double rin2 = rin > 0.0 ? rin * rin : -1.0, rout2 = rout * rout;
-    for (const Edge& e : cand_) {
-      const Vec2 fa = e.a - c;
-      const double ca = fa.squaredNorm(), cb = (e.b - c).squaredNorm();
-      if (ca < rin2 && cb < rin2) continue;  // inside the inner circle
-      if (ca > rout2 && cb > rout2) {
-        // both ends beyond the outer circle: the edge reaches it only if its
-        // point nearest c lies inside
-        const Vec2 d = e.b - e.a;
-        const double dd = d.squaredNorm(), b = fa.dot(d);
-        if (b >= 0.0 || -b >= dd || b * b - dd * (ca - rout2) <= 0.0) continue;
-      }
-      near_.push_back(e);
-    }
+    for (const Edge& e : cand_)
+      if (!segment_misses_annulus(e.a, e.b, c, rin, rout)) near_.push_back(e);
   }
 
   void refresh(const Vec2& c, double s) {

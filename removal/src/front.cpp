@@ -164,12 +164,7 @@ void FrontSolver::add_clipped(const Elem& e, const Vec2& ck, double rin, double 
     if (a <= 0.0) return;
     const Vec2 f = e.p0 - ck;
     const double b = f.dot(d), cc = f.squaredNorm();
-    // quick rejections without roots (most stock candidates): both ends
-    // inside the inner circle, or both beyond the outer one with the point
-    // nearest ck at an end
-    const double c1 = (e.p1 - ck).squaredNorm();
-    if (rin > 0.0 && cc < rin * rin && c1 < rin * rin) return;
-    if (cc > rout * rout && c1 > rout * rout && (b >= 0.0 || -b >= a)) return;
+    if (segment_misses_annulus(e.p0, e.p1, ck, rin, rout)) return;  // without roots
     const double disc_o = b * b - a * (cc - rout * rout);
     if (disc_o <= 0.0) return;
     const double so = std::sqrt(disc_o);
@@ -501,7 +496,7 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     }
   }
   for (const Edge& ed : stock) {
-    if (!first && (ed.a - c0).dot(u) < 0.0 && (ed.b - c0).dot(u) < 0.0) {
+    if (!first && wholly_behind(ed.a, ed.b, c0, u)) {
       // wholly behind: kept only if it meets an element that reaches behind
       Box eb;
       eb.add(ed.a);

@@ -143,18 +143,18 @@ bool circumcircle(const Vec2& a, const Vec2& b, const Vec2& c, Vec2& o, double& 
   return std::isfinite(r);
 }
 
-/// Sweep (signed, in direction ccw) from angle of a to angle of c about o.
-double sweep_between(const Vec2& o, const Vec2& a, const Vec2& c, bool ccw) {
-  const Vec2 u = a - o, w = c - o;
-  const double t = std::atan2(cross(u, w), u.dot(w));  // (−π, π]
-  return ccw ? geometry::wrap_two_pi(t) : -geometry::wrap_two_pi(-t);
-}
-
-/// The signed sweep from the angle of a to that of c about o, for sweeps
-/// known to lie within a half turn (a piece's, at most max_piece_sweep_rad).
+/// The signed sweep from the angle of a to that of c about o, in (−π, π]:
+/// the sweep itself when it is known to lie within a half turn (a piece's,
+/// at most max_piece_sweep_rad).
 double short_sweep(const Vec2& o, const Vec2& a, const Vec2& c) {
   const Vec2 u = a - o, w = c - o;
   return std::atan2(cross(u, w), u.dot(w));
+}
+
+/// Sweep (signed, in direction ccw) from angle of a to angle of c about o.
+double sweep_between(const Vec2& o, const Vec2& a, const Vec2& c, bool ccw) {
+  const double t = short_sweep(o, a, c);
+  return ccw ? geometry::wrap_two_pi(t) : -geometry::wrap_two_pi(-t);
 }
 
 /// Smallest arc radius fitted to three samples; tighter turns are corners.
