@@ -158,6 +158,10 @@ void FrontSolver::add_clipped(const Elem& e, const Vec2& ck, double rin, double 
         push_one(t0, t1);
     }
   };
+  if (rout == std::numeric_limits<double>::infinity()) {
+    push(e.ua, e.ub);  // no annulus to clip to
+    return;
+  }
   if (!e.arc) {
     const Vec2 d = e.p1 - e.p0;
     const double a = d.squaredNorm();
@@ -463,10 +467,31 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     a.pb = c1 + rho_s * nn;
     tmp_.push_back(a);
   }
-  for (Elem& e : tmp_) add_clipped(e, c1, 0.0, 1e300);  // Σ lies in the annulus by construction
+  // Σ lies in the annulus by construction
+  for (Elem& e : tmp_) add_clipped(e, c1, 0.0, std::numeric_limits<double>::infinity());
   tmp_.clear();
   for (std::size_t j = 0; j < ex.size(); ++j) add_sweep(ex[j], static_cast<int>(j) + 1);
+  // Behind the line through c0 normal to the step, Σ lies in the disc at c0,
+  // inside the last step's exclusion, so Σ minus the exclusions is empty
+  // there. An exclusion curve wholly behind it cannot bound F, and leaving it
+  // out merges, on other curves, only pieces on both sides of a crossing
+  // behind the line: both outside Σ minus the exclusions, as is the merged
+  // piece, which the classification still rejects. On a straight run this
+  // is the last step's rear cap and sides.
+  const Vec2 u = first ? Vec2::Zero() : Vec2((c1 - c0).normalized());
+  auto behind = [&](const Elem& e) {
+    constexpr double margin = 1e-9;
+    double t;
+    if (e.arc) {
+      t = std::max((e.pa - c0).dot(u), (e.pb - c0).dot(u));
+      if (pang_from(u, e.ua) <= e.ub) t = (e.c - c0).dot(u) + e.r;
+    } else {
+      t = std::max((e.p0 + e.ua * (e.p1 - e.p0) - c0).dot(u), (e.p0 + e.ub * (e.p1 - e.p0) - c0).dot(u));
+    }
+    return t < -margin;
+  };
   for (const Elem& e : tmp_) {
+    if (!first && !e.virt && behind(e)) continue;
     if (e.virt) {
       Elem v = e;
       seg_box(v);
@@ -483,10 +508,8 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
   // too (the state walks along an element from crossing to crossing); one
   // that meets none of them is left out: on an edge, the place where the
   // wheel's rear leaves the stock band.
-  Vec2 u = Vec2::Zero();
   reach_back_.clear();
   if (!first) {
-    u = (c1 - c0).normalized();
     for (int i = 0; i < n_ns; ++i) {
       const Elem& e = el_[static_cast<std::size_t>(i)];
       if (e.virt) continue;
