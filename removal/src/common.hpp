@@ -143,15 +143,17 @@ struct Sweep {
     const double t = sweep > 0.0 ? geometry::wrap_two_pi(psi - a0) : geometry::wrap_two_pi(a0 - psi);
     return t <= std::abs(sweep);
   }
+  /// Arc: true if direction d from o lies between e0 and e1 (|sweep| <= π).
+  bool between_ends(const Vec2& d) const {
+    return sweep > 0.0 ? (cross(e0, d) >= 0.0 && cross(d, e1) >= 0.0)
+                       : (cross(e0, d) <= 0.0 && cross(d, e1) <= 0.0);
+  }
   /// Distance from x to the path (segment or arc).
   double core_distance(const Vec2& x) const {
     if (!is_arc) return dist_to_segment(x, p, q);
     const Vec2 d = x - o;
     const double rr = d.norm();
-    // within the angular range (|sweep| < π): between e0 and e1
-    const bool in = sweep > 0.0 ? (cross(e0, d) >= 0.0 && cross(d, e1) >= 0.0)
-                                : (cross(e0, d) <= 0.0 && cross(d, e1) <= 0.0);
-    if (rr > 0.0 && in) return std::abs(rr - r);
+    if (rr > 0.0 && between_ends(d)) return std::abs(rr - r);
     return std::min((x - p).norm(), (x - q).norm());
   }
   /// core_distance(x) <= rho, without square roots.
@@ -159,9 +161,7 @@ struct Sweep {
     if (!is_arc) return sq_dist_to_segment(x, p, q) <= rho * rho;
     const Vec2 d = x - o;
     const double rr2 = d.squaredNorm();
-    const bool in = sweep > 0.0 ? (cross(e0, d) >= 0.0 && cross(d, e1) >= 0.0)
-                                : (cross(e0, d) <= 0.0 && cross(d, e1) <= 0.0);
-    if (rr2 > 0.0 && in) {
+    if (rr2 > 0.0 && between_ends(d)) {
       const double lo = r - rho;
       return rr2 <= (r + rho) * (r + rho) && (lo <= 0.0 || rr2 >= lo * lo);
     }
@@ -381,7 +381,8 @@ class PathRecorder {
   /// step exactly (radius rho_step) and, for an arc, the older part as an arc
   /// sweep (radius rho_older). Appended to out.
   void current_exclusions(std::vector<Sweep>& out, double rho_step, double rho_older) const;
-  /// A lower bound of the distance from the path of sweep w to box b.
+  /// The distance from the path of sweep w to box b (0 if they meet);
+  /// for an arc of more than a half turn a lower bound within 0.1 mm.
   static double core_box_distance(const Sweep& w, const Box& b);
 
  private:

@@ -414,7 +414,7 @@ class FastEngine final : public Engine {
         near.clear();
         tree.query([&](const Box& b) { return b.intersects(tb); }, [&](int s) {
           const Sweep& w = sweeps[static_cast<std::size_t>(s)];
-          if (PathRecorder::core_box_distance(w, tb) <= w.rho) near.push_back(s);
+          if (PathRecorder::core_box_distance(w, tb) <= w.rho + clear_tolerance_mm) near.push_back(s);
         });
         bool covered = false;
         for (int s : near) {

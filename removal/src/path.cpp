@@ -331,6 +331,42 @@ void PathRecorder::current_exclusions(std::vector<Sweep>& out, double rho_step,
 
 double PathRecorder::core_box_distance(const Sweep& w, const Box& b) {
   if (!w.is_arc) return segment_box_distance(w.p, w.q, b);
+  if (std::abs(w.sweep) <= pi) {
+    // The nearest point of the arc to a box it misses is an end, the point
+    // nearest a corner, or an extreme point in x or y (where the arc's normal
+    // is normal to a side); if it meets the box, it contains a point of the
+    // box or crosses a side.
+    double d = std::min(box_min_dist(b, w.p), box_min_dist(b, w.q));
+    const Vec2 corners[4] = {{b.x0, b.y0}, {b.x1, b.y0}, {b.x1, b.y1}, {b.x0, b.y1}};
+    for (const Vec2& k : corners) {
+      const Vec2 v = k - w.o;
+      const double l = v.norm();
+      if (l > 0.0 && w.between_ends(v)) d = std::min(d, box_min_dist(b, w.o + (w.r / l) * v));
+    }
+    for (const Vec2& a : {Vec2(1, 0), Vec2(0, 1), Vec2(-1, 0), Vec2(0, -1)})
+      if (w.between_ends(a)) d = std::min(d, box_min_dist(b, w.o + w.r * a));
+    if (d == 0.0) return 0.0;
+    // the sides x = const and y = const against the circle
+    auto crosses = [&](int axis, double at, double lo, double hi) {
+      const double off = at - w.o[axis];
+      const double h2 = w.r * w.r - off * off;
+      if (h2 < 0.0) return false;
+      const double h = std::sqrt(h2);
+      for (const double t : {-h, h}) {
+        const double along = w.o[1 - axis] + t;
+        if (along < lo || along > hi) continue;
+        Vec2 v;
+        v[axis] = off;
+        v[1 - axis] = t;
+        if (w.between_ends(v)) return true;
+      }
+      return false;
+    };
+    if (crosses(0, b.x0, b.y0, b.y1) || crosses(0, b.x1, b.y0, b.y1) || crosses(1, b.y0, b.x0, b.x1) ||
+        crosses(1, b.y1, b.x0, b.x1))
+      return 0.0;
+    return d;
+  }
   // chords with sagitta <= 0.1 mm
   constexpr double sag = 0.1;
   const double step = w.r > sag ? 2.0 * std::sqrt(2.0 * sag / w.r) : pi;
