@@ -467,8 +467,14 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     a.pb = c1 + rho_s * nn;
     tmp_.push_back(a);
   }
-  // Σ lies in the annulus by construction
-  for (Elem& e : tmp_) add_clipped(e, c1, 0.0, std::numeric_limits<double>::infinity());
+  // Σ lies in the annulus by construction. Its boundary (not the first
+  // cycle's) is the chain: right side (c0 to c1), front arc, left side.
+  int sigma_at[3] = {-1, -1, -1};
+  for (std::size_t k = 0; k < tmp_.size(); ++k) {
+    const std::size_t before = el_.size();
+    add_clipped(tmp_[k], c1, 0.0, std::numeric_limits<double>::infinity());
+    if (el_.size() == before + 1) sigma_at[k] = static_cast<int>(before);
+  }
   tmp_.clear();
   for (std::size_t j = 0; j < ex.size(); ++j) add_sweep(ex[j], static_cast<int>(j) + 1);
   // Behind the line through c0 normal to the step, Σ lies in the disc at c0,
@@ -538,20 +544,47 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
   }
   const int n_all = static_cast<int>(el_.size());
 
-  // pass 1: crossings with the stock; elements wholly outside the stock go
+  // pass 1: crossings with the stock
   for (int i = 0; i < n_ns; ++i) {
-    Elem& a = el_[static_cast<std::size_t>(i)];
+    const Elem& a = el_[static_cast<std::size_t>(i)];
     if (a.virt) continue;
     for (int j = n_ns; j < n_all; ++j)
       if (a.box.intersects(el_[static_cast<std::size_t>(j)].box)) intersect(i, j, true);
-    if (!el_[static_cast<std::size_t>(i)].has_s) {
-      Elem& b = el_[static_cast<std::size_t>(i)];
-      // outside the stock's part of the annulus, or a point query
+  }
+  // the stock state of the elements without a crossing; those wholly outside
+  // the stock go. A side of Σ that still reaches the front arc takes the
+  // arc's state at their common end (the front arc comes first), known from
+  // the arc's crossing nearest that end unless it lies within rounding of it;
+  // any other, one point query or the region of interest
+  const int sigma_arc = sigma_at[2];
+  auto arc_end_state = [&](bool at_end, bool& in) {
+    const Elem& a = el_[static_cast<std::size_t>(sigma_arc)];
+    if (!a.has_s) {
+      in = a.s_in0;
+      return true;
+    }
+    constexpr double tol = 1e-9;  // pseudo-angle, ~4e-8 mm at R_T = 37.5 mm
+    const Split* best = nullptr;
+    for (const Split& x : sp_)
+      if (x.e == sigma_arc && x.lab != 0 && (!best || (at_end ? x.u > best->u : x.u < best->u))) best = &x;
+    if (!best || (at_end ? a.ub - best->u : best->u - a.ua) <= tol) return false;
+    in = at_end ? best->lab > 0 : best->lab < 0;
+    return true;
+  };
+  auto settle = [&](int i) {
+    Elem& b = el_[static_cast<std::size_t>(i)];
+    if (b.virt || b.has_s) return;
+    bool known = false;
+    if (sigma_arc >= 0 && i == sigma_at[0] && b.ub == 1.0) known = arc_end_state(false, b.s_in0);
+    else if (sigma_arc >= 0 && i == sigma_at[1] && b.ua == 0.0) known = arc_end_state(true, b.s_in0);
+    if (!known)
       b.s_in0 = b.box.intersects(roi) &&
                 locator.inside(b.arc ? arc_mid(b, b.ua, b.ub, b.pa, b.pb) : Vec2(0.5 * (b.pa + b.pb)));
-      if (!b.s_in0) b.dead = true;
-    }
-  }
+    if (!b.s_in0) b.dead = true;
+  };
+  if (sigma_arc >= 0) settle(sigma_arc);
+  for (int i = 0; i < n_ns; ++i)
+    if (i != sigma_arc) settle(i);
   // pass 2: crossings among the region boundaries
   for (int i = 0; i < n_ns; ++i) {
     const Elem& a = el_[static_cast<std::size_t>(i)];
