@@ -40,6 +40,26 @@ inline constexpr double angle_fit_from_mm = 5.0, angle_fit_to_mm = 30.0;
 
 inline double sq(double x) { return x * x; }
 
+// std::floor and std::ceil are libm calls on baseline x86-64 (no SSE4.1
+// rounding instruction); these are inline and give the same values.
+/// ⌊x⌋ for x within the range of int.
+inline int floor_int(double x) {
+  const int i = static_cast<int>(x);
+  return x < static_cast<double>(i) ? i - 1 : i;
+}
+/// ⌈x⌉ for x within the range of int.
+inline int ceil_int(double x) {
+  const int i = static_cast<int>(x);
+  return x > static_cast<double>(i) ? i + 1 : i;
+}
+/// t − 4⌊t/4⌋, in [0, 4): a pseudo-angle (front.hpp) reduced by whole turns.
+inline double wrap4(double t) {
+  if (t >= 0.0 && t < 4.0) return t;
+  if (t < 0.0 && t >= -4.0) return t + 4.0;
+  if (t >= 4.0 && t < 8.0) return t - 4.0;
+  return t - 4.0 * std::floor(0.25 * t);
+}
+
 /// Squared distance from x to segment [a, b].
 inline double sq_dist_to_segment(const Vec2& x, const Vec2& a, const Vec2& b) {
   const Vec2 d = b - a;
@@ -282,8 +302,8 @@ class StockIndex {
   std::size_t memory_bytes() const;
 
  private:
-  int cell_x(double x) const { return static_cast<int>(std::floor((x - ox_) / h_)); }
-  int cell_y(double y) const { return static_cast<int>(std::floor((y - oy_) / h_)); }
+  int cell_x(double x) const { return floor_int((x - ox_) / h_); }
+  int cell_y(double y) const { return floor_int((y - oy_) / h_); }
   std::vector<Edge> edges_;
   BoxTree tree_;
   Box bbox_;

@@ -17,9 +17,7 @@ constexpr double tiny_param = 1e-15;
 
 /// The pseudo-angle of direction v, moved by whole turns into [lo, lo + 4).
 inline double pang_from(const Vec2& v, double lo) {
-  double t = pang(v) - lo;
-  t -= 4.0 * std::floor(0.25 * t);
-  return lo + t;
+  return lo + wrap4(pang(v) - lo);
 }
 
 /// The CCW range of pseudo-angles from direction a to direction b, whose
@@ -50,7 +48,7 @@ void arc_box(Elem& e) {
   e.box.add(e.pa);
   e.box.add(e.pb);
   // the axis directions: whole pseudo-angles
-  const int k0 = static_cast<int>(std::ceil(e.ua)), k1 = static_cast<int>(std::floor(e.ub));
+  const int k0 = ceil_int(e.ua), k1 = floor_int(e.ub);
   for (int k = k0; k <= k1; ++k) {
     const double a = k;
     if (a > e.ua && a < e.ub) {

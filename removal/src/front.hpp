@@ -18,7 +18,7 @@ inline double pang(const Vec2& v) {
 }
 /// A direction (not unit) whose pseudo-angle is p, for any real p.
 inline Vec2 pang_dir(double p) {
-  const double q = p - 4.0 * std::floor(0.25 * p);
+  const double q = wrap4(p);
   const int k = std::min(3, static_cast<int>(q));
   const double t = q - k;
   switch (k) {
@@ -86,8 +86,7 @@ class FrontSolver {
         towards = nearest(centre) - centre;
       }
       if (towards.squaredNorm() == 0.0) continue;
-      double t = pang(towards) - p.a;
-      t -= 4.0 * std::floor(0.25 * t);
+      const double t = wrap4(pang(towards) - p.a);
       if (p.a + t < p.b) {
         const Vec2 y = e.c + e.r * towards.normalized();
         g.add((y - nearest(y)).norm());

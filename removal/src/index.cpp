@@ -156,8 +156,10 @@ void StockIndex::build(const std::vector<Ring>& rings) {
 
 bool StockIndex::inside(const Vec2& p) const {
   if (nx_ == 0) return false;
-  const int i = cell_x(p.x()), j = cell_y(p.y());
-  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return false;
+  // outside the grid (or not a number): outside the stock
+  const double tx = (p.x() - ox_) / h_, ty = (p.y() - oy_) / h_;
+  if (!(tx >= 0.0 && ty >= 0.0 && tx < nx_ && ty < ny_)) return false;
+  const int i = static_cast<int>(tx), j = static_cast<int>(ty);
   const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
                         static_cast<std::size_t>(i);
   const Vec2 C(ox_ + (i + 0.5) * h_, oy_ + (j + 0.5) * h_);
