@@ -171,9 +171,11 @@ class StepAhead {
 
 class FastEngine final : public Engine {
  public:
-  explicit FastEngine(Workpiece wp) : wp_(std::move(wp)), geo_(wp_) {
+  FastEngine(Workpiece wp, bool direct_crescent) : wp_(std::move(wp)), geo_(wp_) {
     stock_.build(wp_.stock_rings);
+    solver_.enable_crescent(direct_crescent);
   }
+  long direct_crescent_cycles() const { return solver_.crescent_cycles(); }
 
   CycleMetrics step(const Vec2& c, const Vec2& /*v*/, double /*dt_s*/) override {
     const long k = cycle_++;
@@ -595,8 +597,13 @@ class FastEngine final : public Engine {
 };
 }  // namespace
 
-std::unique_ptr<Engine> make_fast_engine(Workpiece wp) {
-  return std::make_unique<FastEngine>(std::move(wp));
+std::unique_ptr<Engine> make_fast_engine(Workpiece wp, bool direct_crescent) {
+  return std::make_unique<FastEngine>(std::move(wp), direct_crescent);
+}
+
+long direct_crescent_cycles(const Engine& fast) {
+  const auto* e = dynamic_cast<const FastEngine*>(&fast);
+  return e ? e->direct_crescent_cycles() : 0;
 }
 
 }  // namespace glassgrind::removal::detail

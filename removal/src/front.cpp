@@ -421,15 +421,9 @@ void FrontSolver::intersect(int i, int j, bool stock_pair) {
   }
 }
 
-FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, double rho_s,
-                               const std::vector<Sweep>& ex, const std::vector<Edge>& stock,
-                               double rin, double rout, const StockIndex& locator,
-                               const Box& roi) {
-  el_.clear();
-  sp_.clear();
-  pc_.clear();
-  tmp_.clear();
-  roi_ = roi;
+void FrontSolver::build_general(const Vec2& c0, const Vec2& c1, bool first, double rho_s,
+                                const std::vector<Sweep>& ex, const std::vector<Edge>& stock, double rin,
+                                double rout) {
   // Σ
   if (first) {
     Elem e;
@@ -473,6 +467,8 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     add_clipped(tmp_[k], c1, 0.0, std::numeric_limits<double>::infinity());
     if (el_.size() == before + 1) sigma_at[k] = static_cast<int>(before);
   }
+  for (const int k : {0, 2, 1})
+    if (sigma_at[k] >= 0) chain_.push_back({sigma_at[k], true});
   tmp_.clear();
   for (std::size_t j = 0; j < ex.size(); ++j) add_sweep(ex[j], static_cast<int>(j) + 1);
   // Behind the line through c0 normal to the step, Σ lies in the disc at c0,
@@ -504,7 +500,8 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
       add_clipped(e, c1, rin, rout);
     }
   }
-  const int n_ns = static_cast<int>(el_.size());
+  n_ns_ = static_cast<int>(el_.size());
+  const int n_ns = n_ns_;
   // Behind the line through c0 normal to the step, Σ lies in the disc at c0,
   // which an exclusion (the last step's) contains: F does not reach there.
   // A stock edge wholly behind that line can then only matter through the
@@ -540,6 +537,226 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     e.owner = -1;
     add_clipped(e, c1, rin, rout);
   }
+}
+
+bool FrontSolver::build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, const Sweep& L,
+                                 const std::vector<Edge>& stock, double rin, double rout) {
+  using geometry::perp_left;
+  if (L.is_arc || L.q != c0 || !(L.rho > rho_s)) return false;
+  const double rl = L.rho;
+  const Vec2 dl = c0 - L.p, d = c1 - c0;
+  const double sl = dl.norm(), s = d.norm();
+  if (!(sl > min_step_mm)) return false;
+  const Vec2 u = d / s, n = perp_left(u), ul = dl / sl, nl = perp_left(ul);
+  // Σ's sides leave the disc D(c0, rl) at tx from c0
+  const double tx = std::sqrt((rl - rho_s) * (rl + rho_s));
+  if (!(tx < 0.25 * s) || !(u.dot(ul) > 0.5)) return false;
+  // L's rear disc D(b, rl) must not reach K beyond D(c0, rl): their
+  // difference lies where (x − c0)·q > |q|²/2, q = b − c0, and the largest
+  // value of (x − c0)·q over K is at a corner or on the front arc
+  const Vec2 q = L.p - c0;
+  const Vec2 k0 = rho_s * n;
+  double mx = std::max({q.dot(k0), -q.dot(k0), q.dot(d + k0), q.dot(d - k0)});
+  if (q.dot(u) > 0.0) mx = std::max(mx, q.dot(d) + rho_s * q.norm());
+  if (!(mx < 0.5 * q.squaredNorm() - 1e-12 * rl * rl)) return false;
+  // On the inner side of a turn, L's side line (tangent to D(c0, rl) at
+  // T = c0 ± rl n') cuts a sliver off K outside that disc when
+  // rl cos α < rho_s; it meets Σ's side at Y = T − τ u'.
+  const double sa = cross(ul, u);                // sin α, > 0 turning left
+  const double num = rl * 0.5 * (u - ul).squaredNorm() - (rl - rho_s);  // rho_s − rl cos α
+  const int side = num > 0.0 && sa != 0.0 ? (sa > 0.0 ? 1 : -1) : 0;
+  double along_y = tx, tau = 0.0;
+  Vec2 tp = Vec2::Zero();
+  if (side != 0) {
+    tau = num / std::abs(sa);
+    tp = c0 + side * rl * nl;
+    along_y = (tp - tau * ul - c0).dot(u);
+    // Y on Σ's side and on L's side, and Σ's front corner on that side
+    // ahead of L (then so is the whole front arc)
+    if (!(along_y > tx && along_y < 0.75 * s) || !(tau < sl) || !((d + side * k0).dot(ul) > 0.0)) return false;
+  }
+  const double th = pang(u);
+  Elem e;
+  e.owner = 0;
+  // right side of Σ, from X− (or Y) to its front corner
+  e.p0 = c0 - k0;
+  e.p1 = c1 - k0;
+  e.ua = (side < 0 ? along_y : tx) / s;
+  e.ub = 1.0;
+  seg_box(e);
+  el_.push_back(e);
+  // the front arc
+  Elem a;
+  a.owner = 0;
+  a.arc = true;
+  a.c = c1;
+  a.r = rho_s;
+  a.ua = th - 1.0;
+  a.ub = th + 1.0;
+  a.pa = c1 - k0;
+  a.pb = c1 + k0;
+  arc_box(a);
+  el_.push_back(a);
+  // left side, from the front corner to X+ (or Y)
+  e.p0 = c1 + k0;
+  e.p1 = c0 + k0;
+  e.ua = 0.0;
+  e.ub = 1.0 - (side > 0 ? along_y : tx) / s;
+  seg_box(e);
+  el_.push_back(e);
+  chain_.assign({{0, true}, {1, true}, {2, true}});
+  Elem l;
+  l.owner = 1;
+  l.dir = -1;
+  if (side != 0) {
+    // L's side from Y to T, parametrised as add_sweep does
+    if (side > 0) {
+      l.p0 = c0 + rl * nl;
+      l.p1 = L.p + rl * nl;
+      l.ua = 0.0;
+      l.ub = tau / sl;
+    } else {
+      l.p0 = L.p - rl * nl;
+      l.p1 = c0 - rl * nl;
+      l.ua = 1.0 - tau / sl;
+      l.ub = 1.0;
+    }
+    seg_box(l);
+    el_.push_back(l);
+    if (side > 0) chain_.push_back({3, false});
+  }
+  // the back arc: L's front cap from the right end (X− or T) to the left one
+  const Vec2 right = side < 0 ? tp : Vec2(c0 + tx * u - k0);
+  const Vec2 left = side > 0 ? tp : Vec2(c0 + tx * u + k0);
+  Elem b;
+  b.owner = 1;
+  b.dir = -1;
+  b.arc = true;
+  b.c = c0;
+  b.r = rl;
+  pang_range(right - c0, left - c0, true, b.ua, b.ub);
+  b.pa = right;
+  b.pb = left;
+  arc_box(b);
+  el_.push_back(b);
+  chain_.push_back({static_cast<int>(el_.size()) - 1, false});
+  if (side < 0) chain_.push_back({3, false});
+  chain_closed_ = true;
+  n_ns_ = static_cast<int>(el_.size());
+  // every curve of G lies ahead of the line through c0 normal to the step,
+  // so a stock edge wholly behind it meets none
+  for (const Edge& ed : stock) {
+    if (wholly_behind(ed.a, ed.b, c0, u)) continue;
+    Elem x;
+    x.p0 = ed.a;
+    x.p1 = ed.b;
+    x.owner = -1;
+    add_clipped(x, c1, rin, rout);
+  }
+  return true;
+}
+
+void FrontSolver::settle(const StockIndex& locator, const Box& roi) {
+  // An element without a stock crossing has one stock state along it. In
+  // the chain of boundary curves it is the state of its neighbour at their
+  // common end, known from the neighbour's crossing nearest that end (unless
+  // it lies within rounding of it) or the neighbour's own single state;
+  // failing that, the region of interest or one point query.
+  constexpr double junction_tol_mm = 1e-8;
+  auto start_of = [&](const Link& k) -> const Vec2& {
+    const Elem& x = el_[static_cast<std::size_t>(k.e)];
+    return k.fwd ? x.pa : x.pb;
+  };
+  auto end_of = [&](const Link& k) -> const Vec2& {
+    const Elem& x = el_[static_cast<std::size_t>(k.e)];
+    return k.fwd ? x.pb : x.pa;
+  };
+  // the state of element i at its parameter end ub (or ua)
+  auto end_state = [&](int i, bool at_ub, bool& in) {
+    const Elem& x = el_[static_cast<std::size_t>(i)];
+    if (!x.has_s) {
+      in = x.s_in0;
+      return x.s_known;
+    }
+    const Split* best = nullptr;
+    for (const Split& p : sp_)
+      if (p.e == i && p.lab != 0 && (!best || (at_ub ? p.u > best->u : p.u < best->u))) best = &p;
+    if (!best || (best->pt - (at_ub ? x.pb : x.pa)).squaredNorm() <= sq(junction_tol_mm)) return false;
+    in = at_ub ? best->lab > 0 : best->lab < 0;
+    return true;
+  };
+  auto query = [&](Elem& x) {
+    x.s_in0 = x.box.intersects(roi) &&
+              locator.inside(x.arc ? arc_mid(x, x.ua, x.ub, x.pa, x.pb) : Vec2(0.5 * (x.pa + x.pb)));
+    x.s_known = true;
+  };
+  const int n = static_cast<int>(chain_.size());
+  auto propagate = [&] {
+    bool changed = true;
+    while (changed) {
+      changed = false;
+      for (int k = 0; k < n; ++k) {
+        Elem& x = el_[static_cast<std::size_t>(chain_[static_cast<std::size_t>(k)].e)];
+        if (x.has_s || x.s_known) continue;
+        const Link& me = chain_[static_cast<std::size_t>(k)];
+        bool in = false;
+        if (k > 0 || chain_closed_) {
+          const Link& pr = chain_[static_cast<std::size_t>((k + n - 1) % n)];
+          if ((end_of(pr) - start_of(me)).squaredNorm() <= sq(junction_tol_mm) && end_state(pr.e, pr.fwd, in)) {
+            x.s_in0 = in;
+            x.s_known = changed = true;
+            continue;
+          }
+        }
+        if (k + 1 < n || chain_closed_) {
+          const Link& nx = chain_[static_cast<std::size_t>((k + 1) % n)];
+          if ((end_of(me) - start_of(nx)).squaredNorm() <= sq(junction_tol_mm) && end_state(nx.e, !nx.fwd, in)) {
+            x.s_in0 = in;
+            x.s_known = changed = true;
+          }
+        }
+      }
+    }
+  };
+  propagate();
+  for (const Link& k : chain_) {
+    Elem& x = el_[static_cast<std::size_t>(k.e)];
+    if (x.has_s || x.s_known) continue;
+    query(x);
+    propagate();
+  }
+  for (int i = 0; i < n_ns_; ++i) {
+    Elem& x = el_[static_cast<std::size_t>(i)];
+    if (x.virt || x.has_s) continue;
+    if (!x.s_known) query(x);
+    if (!x.s_in0) x.dead = true;
+  }
+}
+
+FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, double rho_s,
+                               const std::vector<Sweep>& ex, const std::vector<Edge>& stock,
+                               double rin, double rout, const StockIndex& locator,
+                               const Box& roi) {
+  el_.clear();
+  sp_.clear();
+  pc_.clear();
+  tmp_.clear();
+  chain_.clear();
+  chain_closed_ = false;
+  roi_ = roi;
+  // with the last step as the only exclusion, the boundary of G = Σ \ L is
+  // built directly (no curve of G crosses another); otherwise every curve
+  // is clipped to the annulus and crossed with the others
+  const bool crescent =
+      !first && ex.size() == 1 && crescent_enabled_ && build_crescent(c0, c1, rho_s, ex[0], stock, rin, rout);
+  if (crescent) ++crescent_cycles_;
+  if (!crescent) {
+    el_.clear();
+    chain_.clear();
+    chain_closed_ = false;
+    build_general(c0, c1, first, rho_s, ex, stock, rin, rout);
+  }
+  const int n_ns = n_ns_;
   const int n_all = static_cast<int>(el_.size());
 
   // pass 1: crossings with the stock
@@ -549,54 +766,23 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     for (int j = n_ns; j < n_all; ++j)
       if (a.box.intersects(el_[static_cast<std::size_t>(j)].box)) intersect(i, j, true);
   }
-  // the stock state of the elements without a crossing; those wholly outside
-  // the stock go. A side of Σ that still reaches the front arc takes the
-  // arc's state at their common end (the front arc comes first), known from
-  // the arc's crossing nearest that end unless it lies within rounding of it;
-  // any other, one point query or the region of interest
-  const int sigma_arc = sigma_at[2];
-  auto arc_end_state = [&](bool at_end, bool& in) {
-    const Elem& a = el_[static_cast<std::size_t>(sigma_arc)];
-    if (!a.has_s) {
-      in = a.s_in0;
-      return true;
-    }
-    constexpr double tol = 1e-9;  // pseudo-angle, ~4e-8 mm at R_T = 37.5 mm
-    const Split* best = nullptr;
-    for (const Split& x : sp_)
-      if (x.e == sigma_arc && x.lab != 0 && (!best || (at_end ? x.u > best->u : x.u < best->u))) best = &x;
-    if (!best || (at_end ? a.ub - best->u : best->u - a.ua) <= tol) return false;
-    in = at_end ? best->lab > 0 : best->lab < 0;
-    return true;
-  };
-  auto settle = [&](int i) {
-    Elem& b = el_[static_cast<std::size_t>(i)];
-    if (b.virt || b.has_s) return;
-    bool known = false;
-    if (sigma_arc >= 0 && i == sigma_at[0] && b.ub == 1.0) known = arc_end_state(false, b.s_in0);
-    else if (sigma_arc >= 0 && i == sigma_at[1] && b.ua == 0.0) known = arc_end_state(true, b.s_in0);
-    if (!known)
-      b.s_in0 = b.box.intersects(roi) &&
-                locator.inside(b.arc ? arc_mid(b, b.ua, b.ub, b.pa, b.pb) : Vec2(0.5 * (b.pa + b.pb)));
-    if (!b.s_in0) b.dead = true;
-  };
-  if (sigma_arc >= 0) settle(sigma_arc);
-  for (int i = 0; i < n_ns; ++i)
-    if (i != sigma_arc) settle(i);
-  // pass 2: crossings among the region boundaries
-  for (int i = 0; i < n_ns; ++i) {
-    const Elem& a = el_[static_cast<std::size_t>(i)];
-    if (a.dead) continue;
-    for (int j = i + 1; j < n_ns; ++j) {
-      const Elem& b = el_[static_cast<std::size_t>(j)];
-      if (b.dead) continue;
-      if (a.owner == b.owner) {
-        if (!((a.own || a.virt) && (b.own || b.virt)) || (a.virt && b.virt)) continue;
-      } else if (a.virt || b.virt) {
-        continue;
+  settle(locator, roi);
+  if (!crescent) {
+    // pass 2: crossings among the region boundaries
+    for (int i = 0; i < n_ns; ++i) {
+      const Elem& a = el_[static_cast<std::size_t>(i)];
+      if (a.dead) continue;
+      for (int j = i + 1; j < n_ns; ++j) {
+        const Elem& b = el_[static_cast<std::size_t>(j)];
+        if (b.dead) continue;
+        if (a.owner == b.owner) {
+          if (!((a.own || a.virt) && (b.own || b.virt)) || (a.virt && b.virt)) continue;
+        } else if (a.virt || b.virt) {
+          continue;
+        }
+        if (!a.box.intersects(b.box)) continue;
+        intersect(i, j, false);
       }
-      if (!a.box.intersects(b.box)) continue;
-      intersect(i, j, false);
     }
   }
   std::sort(sp_.begin(), sp_.end());

@@ -42,8 +42,9 @@ struct Elem {
   bool own = false;   ///< cap of an arc sweep: kept only where on its own boundary
   bool virt = false;  ///< splits the owner's caps, contributes nothing
   bool dead = false;
-  bool has_s = false;
-  bool s_in0 = false;
+  bool has_s = false;   ///< crosses a stock edge
+  bool s_in0 = false;   ///< without crossings: inside the stock
+  bool s_known = false; ///< s_in0 is set
   int owner = -1;     ///< −1 stock edge, 0 the new sweep Σ, 1.. exclusion regions
   Box box;
   Vec2 pa = Vec2::Zero(), pb = Vec2::Zero();  ///< points at ua and ub
@@ -73,6 +74,11 @@ class FrontSolver {
   /// point nearest the part (in the direction from the arc's centre to the
   /// part point nearest that centre: exact for part lines and circles).
   /// nearest(p) gives the part point nearest to p.
+  /// Off: every cycle takes the general construction (for the tests that
+  /// check the direct one against it).
+  void enable_crescent(bool on) { crescent_enabled_ = on; }
+  /// The solves that took the direct construction.
+  long crescent_cycles() const { return crescent_cycles_; }
   template <class Nearest>
   double depth(Nearest&& nearest) const {
     DepthGauge g;
@@ -108,6 +114,24 @@ class FrontSolver {
     double a, b;
     Vec2 pa, pb;
   };
+  /// A boundary curve in a chain: the element, and whether the chain runs
+  /// along its parameter.
+  struct Link {
+    int e;
+    bool fwd;
+  };
+  /// Σ's curves and the exclusions' clipped to the annulus, then the stock
+  /// edges; sets n_ns_ and the chain of Σ's curves.
+  void build_general(const Vec2& c0, const Vec2& c1, bool first, double rho_s, const std::vector<Sweep>& ex,
+                     const std::vector<Edge>& stock, double rin, double rout);
+  /// With the last step L as the only exclusion: the closed boundary of
+  /// G = Σ \ L (Σ's sides and front arc, L's front cap and, inside a turn,
+  /// a piece of L's side), then the stock edges; false (nothing built to
+  /// keep) where the conditions for that shape do not hold.
+  bool build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, const Sweep& L,
+                      const std::vector<Edge>& stock, double rin, double rout);
+  /// The stock state of every region boundary element without a crossing.
+  void settle(const StockIndex& locator, const Box& roi);
   void add_clipped(const Elem& e, const Vec2& ck, double rin, double rout);
   void add_sweep(const Sweep& sw, int owner);
   void intersect(int i, int j, bool stock_pair);
@@ -116,6 +140,11 @@ class FrontSolver {
   std::vector<Split> sp_;
   std::vector<Piece> pc_;
   std::vector<int> reach_back_;  ///< elements reaching behind the previous centre
+  std::vector<Link> chain_;      ///< boundary curves meeting end to start
+  bool chain_closed_ = false;    ///< the last curve of chain_ meets the first
+  int n_ns_ = 0;                 ///< region boundary elements (the stock edges follow)
+  bool crescent_enabled_ = true;
+  long crescent_cycles_ = 0;
   Box roi_;
 };
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // White-box tests of the removal module's private geometry (removal/src),
 // checked against brute force.
-#include "../../removal/src/common.hpp"
+#include "../../removal/src/engines.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -12,6 +12,7 @@
 using namespace glassgrind;
 using namespace glassgrind::removal::detail;
 using geometry::pi;
+using geometry::Segment;
 using geometry::Vec2;
 
 namespace {
@@ -54,4 +55,58 @@ TEST_CASE("the distance from an arc of the path to a box is exact", "[removal][i
   // both kinds of case were drawn
   CHECK(meeting > 40);
   CHECK(apart > 40);
+}
+
+TEST_CASE("the direct crescent construction agrees with the general one cycle by cycle",
+          "[removal][internals][agreement]") {
+  // A part with a straight edge, a pivot corner, a convex arc of radius 300
+  // (the stock lies inside the path's turn, where the last step's side cuts
+  // a sliver off the new sweep) and a second pivot corner; the step varies
+  // from 0.02 to 0.12 mm, as when the feed changes.
+  constexpr double R_T = 75.0;
+  const double rho = 300.0, half = 50.0;
+  const Vec2 o(200.0 - std::sqrt(rho * rho - half * half), half);
+  const double a0 = std::atan2(-half, 200.0 - o.x()), a1 = -a0;
+  geometry::Contour part;
+  part.segments = {Segment::line({0, 0}, {200, 0}), Segment::arc(o, rho, a0, a1 - a0),
+                   Segment::line({200, 100}, {0, 100}), Segment::line({0, 100}, {0, 0})};
+  removal::WorkpieceSpec spec;
+  spec.part = part;
+  spec.stock_mm = 0.13;
+  spec.wheel_radius_mm = R_T;
+  const std::vector<Segment> path = {
+      Segment::line({20, -R_T}, {200, -R_T}), Segment::arc({200, 0}, R_T, -pi / 2, a0 + pi / 2),
+      Segment::arc(o, rho + R_T, a0, a1 - a0), Segment::arc({200, 100}, R_T, a1, pi / 2 - a1),
+      Segment::line({200, 100 + R_T}, {20, 100 + R_T})};
+  std::vector<Vec2> c;
+  double at = 0.0;
+  int k = 0;
+  for (const Segment& s : path) {
+    for (; at <= s.length_mm(); ++k) {
+      c.push_back(s.point_at(at));
+      at += 0.07 + 0.05 * std::sin(k / 40.0);
+    }
+    at -= s.length_mm();
+  }
+  auto direct = make_fast_engine(build_workpiece(spec), true);
+  auto general = make_fast_engine(build_workpiece(spec), false);
+  double worst = 0.0, total = 0.0;
+  for (const Vec2& x : c) {
+    const removal::CycleMetrics a = direct->step(x, Vec2::Zero(), 1e-3);
+    const removal::CycleMetrics b = general->step(x, Vec2::Zero(), 1e-3);
+    worst = std::max(worst, std::abs(a.removed_area_mm2 - b.removed_area_mm2));
+    total += b.removed_area_mm2;
+    REQUIRE(a.a_e_mm == Approx(b.a_e_mm).margin(1e-12));
+    REQUIRE(a.contact_arc_mm == Approx(b.contact_arc_mm).margin(1e-9));
+  }
+  const long n_direct = direct_crescent_cycles(*direct);
+  INFO(c.size() << " cycles, " << n_direct << " direct; removed " << total << " mm², worst difference " << worst
+                << " mm²");
+  // the direct construction served the straight edges and the big arc, the
+  // general one the pivots
+  CHECK(n_direct > static_cast<long>(c.size()) / 2);
+  CHECK(n_direct < static_cast<long>(c.size()) - 100);
+  CHECK(direct_crescent_cycles(*general) == 0);
+  CHECK(total > 10.0);
+  CHECK(worst < 1e-12);
 }
