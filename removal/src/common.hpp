@@ -242,6 +242,17 @@ class BoxTree {
   std::vector<Vec2> centres_;
 };
 
+/// Squared minimum and maximum distance from c to box b.
+inline double box_min_dist2(const Box& b, const Vec2& c) {
+  const double dx = std::max({b.x0 - c.x(), 0.0, c.x() - b.x1});
+  const double dy = std::max({b.y0 - c.y(), 0.0, c.y() - b.y1});
+  return dx * dx + dy * dy;
+}
+inline double box_max_dist2(const Box& b, const Vec2& c) {
+  const double dx = std::max(std::abs(b.x0 - c.x()), std::abs(b.x1 - c.x()));
+  const double dy = std::max(std::abs(b.y0 - c.y()), std::abs(b.y1 - c.y()));
+  return dx * dx + dy * dy;
+}
 /// Minimum and maximum distance from c to box b.
 inline double box_min_dist(const Box& b, const Vec2& c) {
   const double dx = std::max({b.x0 - c.x(), 0.0, c.x() - b.x1});

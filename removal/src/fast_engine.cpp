@@ -321,7 +321,7 @@ class FastEngine final : public Engine {
     roi_ = Box{};
     const auto& edges = stock_.edges();
     stock_.tree().query(
-        [&](const Box& b) { return box_min_dist(b, c) <= rout && box_max_dist(b, c) >= rin; },
+        [&](const Box& b) { return box_min_dist2(b, c) <= rout * rout && box_max_dist2(b, c) >= rin * rin; },
         [&](int i) {
           const Edge& e = edges[static_cast<std::size_t>(i)];
           // the part of the edge inside the thick annulus

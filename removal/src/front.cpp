@@ -109,7 +109,20 @@ bool meets(const Elem& x, const Vec2& a, const Vec2& b) {
 /// The angle (rad) turned from direction a to direction b going CCW, for a
 /// range of pseudo-angle span in (0, 4].
 inline double arc_turn(const Vec2& a, const Vec2& b, double span) {
-  double t = std::atan2(cross(a, b), a.dot(b));  // (−π, π]
+  const double sn = cross(a, b), cs = a.dot(b);
+  double t;
+  if (cs > 0.0 && std::abs(sn) <= 0.125 * cs) {
+    // under 7°, as a wheel's contact arc on a straight edge: atan by its
+    // series to x¹⁷ (the next term is below 1e-17 of the sum), a fraction
+    // of the cost of libm's atan2
+    const double x = sn / cs, z = x * x;
+    double p = 1.0 / 17.0;
+    for (const double c : {-1.0 / 15.0, 1.0 / 13.0, -1.0 / 11.0, 1.0 / 9.0, -1.0 / 7.0, 1.0 / 5.0, -1.0 / 3.0, 1.0})
+      p = p * z + c;
+    t = x * p;
+  } else {
+    t = std::atan2(sn, cs);  // (−π, π]
+  }
   if (t < 0.0 || (t == 0.0 && span > 2.0)) t = span > 1.0 ? t + two_pi : 0.0;
   return t;
 }
