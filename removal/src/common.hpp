@@ -292,7 +292,11 @@ class StockIndex {
  public:
   void build(const std::vector<Ring>& rings);
   /// True if p lies in the stock (interior; boundary points either way).
-  bool inside(const Vec2& p) const;
+  bool inside(const Vec2& p) const { return inside(p, nullptr); }
+  /// The same, and (if clear is given) the radius of a disc about p that no
+  /// stock edge meets, so every point of it has the same answer (0 when not
+  /// known).
+  bool inside(const Vec2& p, double* clear) const;
   const std::vector<Edge>& edges() const { return edges_; }
   const BoxTree& tree() const { return tree_; }
   const Box& bbox() const { return bbox_; }

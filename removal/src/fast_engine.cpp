@@ -224,7 +224,7 @@ class FastEngine final : public Engine {
       const Vec2 u = (c - prev_) / s;
       const bool none_ahead = std::all_of(near_.begin(), near_.end(),
                                           [&](const Edge& e) { return wholly_behind(e.a, e.b, prev_, u); });
-      if (none_ahead && !stock_.inside(c + 0.5 * (rin + rout) * u)) {
+      if (none_ahead && !solver_.stock_inside(stock_, c + 0.5 * (rin + rout) * u)) {
         record(m, FrontResult{}, s);
         advance(c);
         return m;

@@ -669,6 +669,20 @@ bool FrontSolver::build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, c
   return true;
 }
 
+bool FrontSolver::stock_inside(const StockIndex& locator, const Vec2& p) {
+  if (located_by_ != &locator) {
+    for (Located& l : located_) l.clear2 = -1.0;
+    located_by_ = &locator;
+  }
+  for (const Located& l : located_)
+    if ((p - l.p).squaredNorm() < l.clear2) return l.in;
+  double clear = 0.0;
+  const bool in = locator.inside(p, &clear);
+  located_[located_next_] = {p, clear * clear, in};
+  located_next_ = (located_next_ + 1) % located_slots;
+  return in;
+}
+
 void FrontSolver::settle(const StockIndex& locator, const Box& roi) {
   // An element without a stock crossing has one stock state along it. In
   // the chain of boundary curves it is the state of its neighbour at their
@@ -700,7 +714,7 @@ void FrontSolver::settle(const StockIndex& locator, const Box& roi) {
   };
   auto query = [&](Elem& x) {
     x.s_in0 = x.box.intersects(roi) &&
-              locator.inside(x.arc ? arc_mid(x, x.ua, x.ub, x.pa, x.pb) : Vec2(0.5 * (x.pa + x.pb)));
+              stock_inside(locator, x.arc ? arc_mid(x, x.ua, x.ub, x.pa, x.pb) : Vec2(0.5 * (x.pa + x.pb)));
     x.s_known = true;
   };
   const int n = static_cast<int>(chain_.size());

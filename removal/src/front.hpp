@@ -74,6 +74,9 @@ class FrontSolver {
   /// point nearest the part (in the direction from the arc's centre to the
   /// part point nearest that centre: exact for part lines and circles).
   /// nearest(p) gives the part point nearest to p.
+  /// locator.inside(p), answered from the last few queries where p lies in
+  /// a disc about one of them that no stock edge meets.
+  bool stock_inside(const StockIndex& locator, const Vec2& p);
   /// Off: every cycle takes the general construction (for the tests that
   /// check the direct one against it).
   void enable_crescent(bool on) { crescent_enabled_ = on; }
@@ -144,6 +147,15 @@ class FrontSolver {
   bool chain_closed_ = false;    ///< the last curve of chain_ meets the first
   int n_ns_ = 0;                 ///< region boundary elements (the stock edges follow)
   bool crescent_enabled_ = true;
+  struct Located {
+    Vec2 p = Vec2::Zero();
+    double clear2 = -1.0;  ///< squared radius of the disc with p's answer
+    bool in = false;
+  };
+  static constexpr int located_slots = 8;
+  Located located_[located_slots];
+  int located_next_ = 0;
+  const StockIndex* located_by_ = nullptr;
   long crescent_cycles_ = 0;
   Box roi_;
 };

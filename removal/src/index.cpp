@@ -154,7 +154,8 @@ void StockIndex::build(const std::vector<Ring>& rings) {
   }
 }
 
-bool StockIndex::inside(const Vec2& p) const {
+bool StockIndex::inside(const Vec2& p, double* clear) const {
+  if (clear) *clear = 0.0;
   if (nx_ == 0) return false;
   // outside the grid (or not a number): outside the stock
   const double tx = (p.x() - ox_) / h_, ty = (p.y() - oy_) / h_;
@@ -164,13 +165,18 @@ bool StockIndex::inside(const Vec2& p) const {
                         static_cast<std::size_t>(i);
   const Vec2 C(ox_ + (i + 0.5) * h_, oy_ + (j + 0.5) * h_);
   bool in = centre_inside_[c] != 0;
+  // a disc about p inside the cell meets only edges registered in it
+  double d2 = clear ? sq(0.5 * h_ - std::max(std::abs(p.x() - C.x()), std::abs(p.y() - C.y()))) : 0.0;
   for (int k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k) {
     const Edge& e = edges_[static_cast<std::size_t>(cell_edges_[static_cast<std::size_t>(k)])];
+    if (clear) d2 = std::min(d2, sq_dist_to_segment(p, e.a, e.b));
     const bool s1 = orient(e.a, e.b, C) > 0.0, s2 = orient(e.a, e.b, p) > 0.0;
     if (s1 == s2) continue;
     const bool t1 = orient(C, p, e.a) > 0.0, t2 = orient(C, p, e.b) > 0.0;
     if (t1 != t2) in = !in;
   }
+  // less a margin for rounding in the crossing tests
+  if (clear) *clear = std::max(0.0, std::sqrt(d2) - 1e-9 * (1.0 + std::abs(p.x()) + std::abs(p.y())));
   return in;
 }
 

@@ -110,3 +110,39 @@ TEST_CASE("the direct crescent construction agrees with the general one cycle by
   CHECK(total > 10.0);
   CHECK(worst < 1e-12);
 }
+
+TEST_CASE("a point query's clear radius holds the same answer", "[removal][internals]") {
+  // a jagged ring with a hole, as stock rings are
+  Ring outer, hole;
+  for (int k = 0; k < 200; ++k) {
+    const double a = 2.0 * pi * k / 200, r = 50.0 + 4.0 * std::sin(7.0 * a) + ((k % 3) ? 0.0 : 1.5);
+    outer.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  for (int k = 0; k < 50; ++k) {
+    const double a = -2.0 * pi * k / 50;
+    hole.emplace_back(20.0 * std::cos(a), 20.0 * std::sin(a));
+  }
+  StockIndex index;
+  index.build({outer, hole});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int with_radius = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec2 p(60.0 * u(rng), 60.0 * u(rng));
+    double clear = 0.0;
+    const bool in = index.inside(p, &clear);
+    REQUIRE(in == index.inside(p));
+    // the brute-force answer: the stock is the ring between the two
+    const double rr = p.norm();
+    if (rr < 19.0 || (rr > 21.0 && rr < 44.0)) REQUIRE(in == (rr > 21.0));
+    if (clear <= 0.0) continue;
+    ++with_radius;
+    for (int j = 0; j < 20; ++j) {
+      const double a = pi * u(rng), f = std::abs(u(rng));
+      const Vec2 q = p + f * clear * Vec2(std::cos(a), std::sin(a));
+      INFO("p (" << p.x() << ", " << p.y() << "), clear " << clear << ", q (" << q.x() << ", " << q.y() << ")");
+      REQUIRE(index.inside(q) == in);
+    }
+  }
+  CHECK(with_radius > 1000);
+}
