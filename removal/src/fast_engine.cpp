@@ -410,9 +410,16 @@ class FastEngine final : public Engine {
             bound.emplace_back(a, b);
           }
         });
-        for (const Vec2& q : {Vec2(tb.x0, tb.y0), Vec2(tb.x1, tb.y0), Vec2(tb.x1, tb.y1), Vec2(tb.x0, tb.y1)})
-          if (stock_.inside(q)) verts.push_back(q);
-        if (verts.empty()) continue;
+        const Vec2 corners[4] = {{tb.x0, tb.y0}, {tb.x1, tb.y0}, {tb.x1, tb.y1}, {tb.x0, tb.y1}};
+        if (verts.empty()) {
+          // no stock edge meets the tile: it is all stock or none (most
+          // tiles of a panel: one query, not four)
+          if (!stock_.inside(0.5 * (corners[0] + corners[2]))) continue;
+          verts.assign(corners, corners + 4);
+        } else {
+          for (const Vec2& q : corners)
+            if (stock_.inside(q)) verts.push_back(q);
+        }
         near.clear();
         tree.query([&](const Box& b) { return b.intersects(tb); }, [&](int s) {
           const Sweep& w = sweeps[static_cast<std::size_t>(s)];

@@ -232,12 +232,12 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
     double best = 1e300;
     const std::vector<DeviationSample>& st = fs.deviation;
     for (std::size_t i = 0; i < st.size(); ++i) {
-      const double dq = (st[i].p - tip.q).norm();
-      if (dq < best) {
-        best = dq;
+      const double dq2 = (st[i].p - tip.q).squaredNorm();
+      if (dq2 < best) {
+        best = dq2;
         iq = i;
       }
-      if (dq <= tip_radius_mm)
+      if (dq2 <= sq(tip_radius_mm))
         cs.max_undercut_mm = std::max(cs.max_undercut_mm, fs.deviation[i].undercut_mm);
     }
     Vec2 in_dir = tip.in_dir, out_dir = tip.out_dir;
