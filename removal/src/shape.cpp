@@ -206,15 +206,29 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
       if (w > 0) under += to;
     }
     d.undercut_mm = under;
-    // overcut
-    double dmin = 1e300;
-    stree.query([&](const Box& b) { return b.contains(p); },
-                [&](int i) { dmin = std::min(dmin, sweeps[static_cast<std::size_t>(i)].core_distance(p)); });
-    d.overcut_mm = std::max(0.0, wp.R - dmin);
     fs.max_undercut_mm = std::max(fs.max_undercut_mm, d.undercut_mm);
-    fs.max_overcut_mm = std::max(fs.max_overcut_mm, d.overcut_mm);
     fs.deviation.push_back(d);
   });
+  // overcut, in runs of stations: the sweeps whose boxes reach a run's box
+  // are found once for the run
+  constexpr std::size_t run = 32;
+  std::vector<int> reach;
+  for (std::size_t i0 = 0; i0 < fs.deviation.size(); i0 += run) {
+    const std::size_t i1 = std::min(fs.deviation.size(), i0 + run);
+    Box rb;
+    for (std::size_t i = i0; i < i1; ++i) rb.add(fs.deviation[i].p);
+    reach.clear();
+    stree.query([&](const Box& b) { return b.intersects(rb); }, [&](int i) { reach.push_back(i); });
+    for (std::size_t i = i0; i < i1; ++i) {
+      DeviationSample& d = fs.deviation[i];
+      double dmin = 1e300;
+      for (const int k : reach)
+        if (sb[static_cast<std::size_t>(k)].contains(d.p))
+          dmin = std::min(dmin, sweeps[static_cast<std::size_t>(k)].core_distance(d.p));
+      d.overcut_mm = std::max(0.0, wp.R - dmin);
+      fs.max_overcut_mm = std::max(fs.max_overcut_mm, d.overcut_mm);
+    }
+  }
   fs.remaining_rings = std::move(remaining);
 
   // corners
@@ -247,7 +261,27 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
     out_dir.normalize();
     std::vector<double> xi, yi, xo, yo;
     const double sq_ = st.empty() ? 0.0 : st[iq].s_mm;
-    for (std::size_t i = 0; i < st.size(); ++i) {
+    // the stations within the fit range of Q along the contour: an index
+    // window about iq (the stations run in s), unless the contour is short
+    std::vector<std::size_t> window;
+    if (total_len > 4.0 * angle_fit_to_mm) {
+      const std::size_t n = st.size();
+      auto along = [&](std::size_t i) {
+        double ds = st[i].s_mm - sq_;
+        if (ds > total_len / 2) ds -= total_len;
+        if (ds < -total_len / 2) ds += total_len;
+        return ds;
+      };
+      window.push_back(iq);
+      for (std::size_t k = 1; k < n && along((iq + k) % n) <= angle_fit_to_mm; ++k) window.push_back((iq + k) % n);
+      for (std::size_t k = 1; k < n && along((iq + n - k) % n) >= -angle_fit_to_mm; ++k)
+        window.push_back((iq + n - k) % n);
+      std::sort(window.begin(), window.end());
+    } else {
+      window.resize(st.size());
+      std::iota(window.begin(), window.end(), std::size_t{0});
+    }
+    for (const std::size_t i : window) {
       double ds = st[i].s_mm - sq_;
       if (ds > total_len / 2) ds -= total_len;
       if (ds < -total_len / 2) ds += total_len;
