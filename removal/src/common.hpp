@@ -314,6 +314,17 @@ class StockIndex {
           fn(cell_edges_[static_cast<std::size_t>(k)]);
       }
   }
+  /// Calls fn(box) for every grid cell that has an edge registered in it.
+  template <class Fn>
+  void cells_with_edges(Fn&& fn) const {
+    for (int j = 0; j < ny_; ++j)
+      for (int i = 0; i < nx_; ++i) {
+        const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
+                              static_cast<std::size_t>(i);
+        if (cell_begin_[c + 1] > cell_begin_[c])
+          fn(Box{ox_ + i * h_, oy_ + j * h_, ox_ + (i + 1) * h_, oy_ + (j + 1) * h_});
+      }
+  }
   std::size_t memory_bytes() const;
 
  private:

@@ -393,12 +393,27 @@ class FastEngine final : public Engine {
     std::vector<Vec2> verts;
     std::vector<std::pair<Vec2, Vec2>> bound;
     std::vector<int> near;
+    // the tiles a stock edge may meet: those overlapping a grid cell with an
+    // edge (on a panel, a few thousand of the ~100,000)
+    std::vector<unsigned char> busy(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), 0);
+    stock_.cells_with_edges([&](const Box& cb) {
+      const int i0 = std::max(0, floor_int((cb.x0 - ox) / tile_mm) - 1);
+      const int i1 = std::min(nx - 1, floor_int((cb.x1 - ox) / tile_mm) + 1);
+      const int j0 = std::max(0, floor_int((cb.y0 - oy) / tile_mm) - 1);
+      const int j1 = std::min(ny - 1, floor_int((cb.y1 - oy) / tile_mm) + 1);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) busy[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + i] = 1;
+    });
     int tile_id = 0;
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i, ++tile_id) {
         const Box tb{ox + i * tile_mm, oy + j * tile_mm, ox + (i + 1) * tile_mm, oy + (j + 1) * tile_mm};
         verts.clear();
         bound.clear();
+        if (!busy[static_cast<std::size_t>(tile_id)]) {
+          // no stock edge meets the tile: all stock or none
+          if (!stock_.inside(Vec2(0.5 * (tb.x0 + tb.x1), 0.5 * (tb.y0 + tb.y1)))) continue;
+        }
         const Edge* base = stock_.edges().data();
         stock_.edges_near(tb, [&](int e) {
           if (stamp[static_cast<std::size_t>(e)] == tile_id) return;
