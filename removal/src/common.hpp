@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace glassgrind::removal::detail {
@@ -446,6 +447,9 @@ class PathRecorder {
   std::vector<Box> closed_boxes_;
   Piece cur_;
   int fit_n_ = 0;  ///< samples in the piece at its last refit
+  /// (sample index i, sweep of the current arc piece from its first sample
+  /// to sample i) on the current circle, or i = −1
+  std::pair<int, double> older_{-1, 0.0};
 };
 
 /// Measures the ground shape from the remaining stock rings.

@@ -180,6 +180,7 @@ bool PathRecorder::fits(const Vec2& c) const {
 }
 
 void PathRecorder::refit() {
+  older_ = {-1, 0.0};
   const Vec2& a = sample(cur_.first);
   const Vec2& m = sample((cur_.first + cur_.last) / 2);
   const Vec2& c = sample(cur_.last);
@@ -204,6 +205,7 @@ int PathRecorder::add(const Vec2& c) {
   samples_.push_back(c);
   if (k == 0) {
     cur_ = Piece{};
+    older_ = {-1, 0.0};
     return -1;
   }
   const int n = cur_.last - cur_.first + 1;
@@ -221,6 +223,8 @@ int PathRecorder::add(const Vec2& c) {
       if (cur_.last - cur_.first + 1 >= 2 * fit_n_) {
         refit();
       } else {
+        // kept for the next cycle's older-part exclusion (current_exclusions)
+        older_ = {cur_.last - 1, cur_.sweep};
         cur_.sweep = short_sweep(cur_.o, sample(cur_.first), c);
       }
     }
@@ -234,6 +238,7 @@ int PathRecorder::add(const Vec2& c) {
     step.last = step.first + 1;
     close(step);
     cur_ = Piece{};
+    older_ = {-1, 0.0};
     cur_.first = k - 2;
     cur_.last = k - 1;
     if (try_start(c)) return static_cast<int>(closed_.size()) - 1;
@@ -241,6 +246,7 @@ int PathRecorder::add(const Vec2& c) {
     Piece done = cur_;
     close(done);
     cur_ = Piece{};
+    older_ = {-1, 0.0};
     cur_.first = k - 1;
     cur_.last = k;
     return static_cast<int>(closed_.size()) - 1;
@@ -250,6 +256,7 @@ int PathRecorder::add(const Vec2& c) {
   done.last = k - 1;
   close(done);
   cur_ = Piece{};
+  older_ = {-1, 0.0};
   cur_.first = k - 1;
   cur_.last = k;
   return static_cast<int>(closed_.size()) - 1;
@@ -321,7 +328,9 @@ void PathRecorder::current_exclusions(std::vector<Sweep>& out, double rho_step,
   const Vec2& P = sample(b - 1);
   out.push_back(Sweep::segment(P, B, rho_step));
   if (b - 1 > a) {
-    const double sw = short_sweep(cur_.o, A, P);
+    // the sweep to P was the piece's sweep when P was its last sample (with
+    // the same circle: a refit clears older_)
+    const double sw = older_.first == b - 1 ? older_.second : short_sweep(cur_.o, A, P);
     Sweep older = Sweep::arc(cur_.o, cur_.r, cur_.a0, sw, cur_.e0, (P - cur_.o).normalized(), rho_older);
     older.front_cap = rho_step < rho_older;  // else the last step's stadium contains it
     older.p = A;  // exactly the piece's first sample (it lies on the fitted circle)

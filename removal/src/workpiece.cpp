@@ -260,17 +260,17 @@ void CycleGeometry::fill(const Vec2& c, CycleMetrics& m) {
   m.nearest_tip = -1;
   m.tip_distance_mm = std::numeric_limits<double>::quiet_NaN();
   m.tip_clearance_mm = std::numeric_limits<double>::quiet_NaN();
-  double best = 1e300;
+  double best = 1e300;  // squared
   for (std::size_t i = 0; i < wp.tips.size(); ++i) {
-    const double d = (c - wp.tips[i].q).norm();
-    if (d < best) {
-      best = d;
+    const double d2 = (c - wp.tips[i].q).squaredNorm();
+    if (d2 < best) {
+      best = d2;
       m.nearest_tip = static_cast<int>(i);
     }
   }
   if (m.nearest_tip >= 0) {
-    m.tip_distance_mm = best;
-    m.tip_clearance_mm = best - wp.R;
+    m.tip_distance_mm = std::sqrt(best);
+    m.tip_clearance_mm = m.tip_distance_mm - wp.R;
   }
   // overcut: distance to the exact part contour, from a candidate list kept
   // for the neighbourhood of a reference point
