@@ -315,6 +315,9 @@ class StockIndex {
           fn(cell_edges_[static_cast<std::size_t>(k)]);
       }
   }
+  /// True if some grid cell without an edge lies in the stock (else every
+  /// point of the stock is in a cell with an edge).
+  bool has_inner_cells() const { return inner_cells_; }
   /// Calls fn(box) for every grid cell that has an edge registered in it.
   template <class Fn>
   void cells_with_edges(Fn&& fn) const {
@@ -339,6 +342,7 @@ class StockIndex {
   std::vector<int> cell_begin_;
   std::vector<int> cell_edges_;
   std::vector<unsigned char> centre_inside_;
+  bool inner_cells_ = false;
 };
 
 /// The workpiece both engines start from.

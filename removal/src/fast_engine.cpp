@@ -411,8 +411,10 @@ class FastEngine final : public Engine {
         verts.clear();
         bound.clear();
         if (!busy[static_cast<std::size_t>(tile_id)]) {
-          // no stock edge meets the tile: all stock or none
-          if (!stock_.inside(Vec2(0.5 * (tb.x0 + tb.x1), 0.5 * (tb.y0 + tb.y1)))) continue;
+          // no stock edge meets the tile: all stock or none, and none when
+          // every cell in the stock has an edge (a thin band)
+          if (!stock_.has_inner_cells() || !stock_.inside(Vec2(0.5 * (tb.x0 + tb.x1), 0.5 * (tb.y0 + tb.y1))))
+            continue;
         }
         const Edge* base = stock_.edges().data();
         stock_.edges_near(tb, [&](int e) {

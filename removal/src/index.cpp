@@ -76,6 +76,7 @@ void StockIndex::build(const std::vector<Ring>& rings) {
   cell_begin_.clear();
   cell_edges_.clear();
   centre_inside_.clear();
+  inner_cells_ = false;
   if (edges_.empty()) return;
   const double w = bbox_.x1 - bbox_.x0, hgt = bbox_.y1 - bbox_.y0;
   // The stock is a thin band, so most cells of the box are empty: size the
@@ -148,8 +149,10 @@ void StockIndex::build(const std::vector<Ring>& rings) {
     for (int i = 0; i < nx_; ++i) {
       const double xc = ox_ + (i + 0.5) * h_;
       while (k < xs.size() && xs[k] < xc) ++k;
-      centre_inside_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
-                     static_cast<std::size_t>(i)] = static_cast<unsigned char>(k & 1u);
+      const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
+                            static_cast<std::size_t>(i);
+      centre_inside_[c] = static_cast<unsigned char>(k & 1u);
+      if ((k & 1u) && cell_begin_[c + 1] == cell_begin_[c]) inner_cells_ = true;
     }
   }
 }

@@ -82,12 +82,18 @@ class Stations {
       const double len = seg.length_mm();
       const int n = steps(seg);
       const Vec2 line_t = seg.is_line() ? seg.tangent_at(0.0) : Vec2::Zero();
+      // on an arc the radial direction turns by a fixed rotation from
+      // station to station, exact (a sine and cosine) at every 64th
+      const Vec2 turn = seg.is_line() ? Vec2::Zero() : geometry::unit(seg.sweep_rad / n);
+      Vec2 radial = Vec2::Zero();
       for (int i = 0; i < n; ++i) {
         const double s = len * i / n;
         if (seg.is_line()) {
           fn(s0 + s, seg.point_at(s), line_t);
         } else {
-          const Vec2 radial = geometry::unit(seg.angle_at(s));
+          radial = i % 64 == 0 ? geometry::unit(seg.angle_at(s))
+                               : Vec2(turn.x() * radial.x() - turn.y() * radial.y(),
+                                      turn.y() * radial.x() + turn.x() * radial.y());
           fn(s0 + s, Vec2(seg.center + seg.radius_mm * radial),
              seg.ccw() ? geometry::perp_left(radial) : geometry::perp_right(radial));
         }
