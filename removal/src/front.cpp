@@ -656,6 +656,7 @@ bool FrontSolver::build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, c
   if (side < 0) chain_.push_back({3, false});
   chain_closed_ = true;
   n_ns_ = static_cast<int>(el_.size());
+  for (Elem& x : el_) x.on_g = true;
   // every curve of G lies ahead of the line through c0 normal to the step,
   // so a stock edge wholly behind it meets none
   for (const Edge& ed : stock) {
@@ -840,6 +841,10 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     auto classify = [&](double x, double y, const Vec2& px, const Vec2& py) {
       if (!(y - x > tiny_param)) return;
       if (e.owner >= 0 && !state) return;
+      if (e.on_g) {
+        pc_.push_back({i, x, y, px, py});
+        return;
+      }
       const Vec2 m = e.arc ? arc_mid(e, x, y, px, py) : Vec2(0.5 * (px + py));
       if (e.owner != 0 && !in_sigma(m)) return;
       for (std::size_t j = 0; j < ex.size(); ++j)

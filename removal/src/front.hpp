@@ -41,6 +41,7 @@ struct Elem {
   signed char dir = 1;
   bool own = false;   ///< cap of an arc sweep: kept only where on its own boundary
   bool virt = false;  ///< splits the owner's caps, contributes nothing
+  bool on_g = false;  ///< lies on the boundary of Σ minus the exclusions (built so)
   bool dead = false;
   bool has_s = false;   ///< crosses a stock edge
   bool s_in0 = false;   ///< without crossings: inside the stock
