@@ -61,15 +61,24 @@
 // initial is a real check (1e-7 on the test paths).
 //
 // Arcs are parametrised by pseudo-angle (pang, front.hpp), so a cycle needs
-// no trigonometry beyond one atan2 per arc piece of F's boundary.
+// no trigonometry beyond one atan2 per arc piece of F's boundary (its series
+// for the turns under 7° of a contact arc).
 //
-// Cost per cycle on the curtain wall: clipping ~10 boundary curves (~28 at a
-// four-arc corner) to the annulus, ~10 curve intersections, classifying ~10
-// pieces; ~0.75 µs on a straight edge, ~1.4 µs on the R 700 arcs (polygonised
-// with 0.75 mm chords: six or seven stock edges in the annulus instead of
-// three) and at the corners. Stock edges wholly behind c_(k−1) are left out
-// (F cannot reach there), and a cycle whose annulus ahead of c_(k−1) meets no
-// stock edge costs one point query (the wheel lifted off a corner tip).
+// When the last step is the only exclusion left (straight runs and gentle
+// arcs: 86,000 of the curtain wall's 116,000 cutting cycles), the boundary of
+// Σ_k minus that step is built directly as one closed chain of four or five
+// curves (FrontSolver::build_crescent): no annulus clipping, no crossings
+// among them, stock states passed along the chain, no region tests on its
+// pieces. A white-box test checks it against the general construction cycle
+// by cycle. Point queries are answered from the last few where the new point
+// lies in a disc about an old one that no stock edge meets.
+//
+// Cost per cycle on the curtain wall (0.93 µs on average): ~0.4 µs of solver
+// time on the direct path, ~1.3 µs at the four-arc corners (five exclusions,
+// ~10 clipped curves), the rest candidate selection, metrics and the path
+// recorder. Stock edges wholly behind c_(k−1) are left out (F cannot reach
+// there), and a cycle whose annulus ahead of c_(k−1) meets no stock edge
+// costs one point query (the wheel lifted off a corner tip).
 // ──────────────────────────────────────────────────────────────────────────
 #include "engines.hpp"
 #include "front.hpp"

@@ -67,6 +67,28 @@ void seg_box(Elem& e) {
   e.box.add(e.pb);
 }
 
+/// The boundary curves of the stadium Σ from c0 to c1 (unit direction u)
+/// with radius rho: its right side (c0 to c1), its left side (c1 to c0) and
+/// its front arc (right to left), over their whole ranges.
+void sigma_curves(const Vec2& c0, const Vec2& c1, const Vec2& u, double rho, Elem out[3]) {
+  const Vec2 k = rho * geometry::perp_left(u);
+  for (int i = 0; i < 3; ++i) out[i] = Elem{};
+  out[0].p0 = c0 - k;
+  out[0].p1 = c1 - k;
+  out[1].p0 = c1 + k;
+  out[1].p1 = c0 + k;
+  Elem& a = out[2];
+  a.arc = true;
+  a.c = c1;
+  a.r = rho;
+  const double th = pang(u);
+  a.ua = th - 1.0;
+  a.ub = th + 1.0;
+  a.pa = c1 - k;
+  a.pb = c1 + k;
+  for (int i = 0; i < 3; ++i) out[i].owner = 0;
+}
+
 /// The midpoint of an arc piece (chord midpoint pushed onto the circle for
 /// short pieces).
 inline Vec2 arc_mid(const Elem& e, double a, double b, const Vec2& pa, const Vec2& pb) {
@@ -451,26 +473,9 @@ void FrontSolver::build_general(const Vec2& c0, const Vec2& c1, bool first, doub
   } else {
     const Vec2 d = c1 - c0;
     const Vec2 u = d / d.norm();
-    const Vec2 nn = geometry::perp_left(u);
-    const double th = pang(u);
-    Elem s;
-    s.owner = 0;
-    s.p0 = c0 - rho_s * nn;
-    s.p1 = c1 - rho_s * nn;
-    tmp_.push_back(s);
-    s.p0 = c1 + rho_s * nn;
-    s.p1 = c0 + rho_s * nn;
-    tmp_.push_back(s);
-    Elem a;
-    a.owner = 0;
-    a.arc = true;
-    a.c = c1;
-    a.r = rho_s;
-    a.ua = th - 1.0;
-    a.ub = th + 1.0;
-    a.pa = c1 - rho_s * nn;
-    a.pb = c1 + rho_s * nn;
-    tmp_.push_back(a);
+    Elem sigma[3];
+    sigma_curves(c0, c1, u, rho_s, sigma);
+    tmp_.insert(tmp_.end(), sigma, sigma + 3);
   }
   // Σ lies in the annulus by construction. Its boundary (not the first
   // cycle's) is the chain: right side (c0 to c1), front arc, left side.
@@ -588,35 +593,19 @@ bool FrontSolver::build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, c
     // ahead of L (then so is the whole front arc)
     if (!(along_y > tx && along_y < 0.75 * s) || !(tau < sl) || !((d + side * k0).dot(ul) > 0.0)) return false;
   }
-  const double th = pang(u);
-  Elem e;
-  e.owner = 0;
+  Elem sigma[3];
+  sigma_curves(c0, c1, u, rho_s, sigma);
   // right side of Σ, from X− (or Y) to its front corner
-  e.p0 = c0 - k0;
-  e.p1 = c1 - k0;
-  e.ua = (side < 0 ? along_y : tx) / s;
-  e.ub = 1.0;
-  seg_box(e);
-  el_.push_back(e);
+  sigma[0].ua = (side < 0 ? along_y : tx) / s;
+  seg_box(sigma[0]);
+  el_.push_back(sigma[0]);
   // the front arc
-  Elem a;
-  a.owner = 0;
-  a.arc = true;
-  a.c = c1;
-  a.r = rho_s;
-  a.ua = th - 1.0;
-  a.ub = th + 1.0;
-  a.pa = c1 - k0;
-  a.pb = c1 + k0;
-  arc_box(a);
-  el_.push_back(a);
+  arc_box(sigma[2]);
+  el_.push_back(sigma[2]);
   // left side, from the front corner to X+ (or Y)
-  e.p0 = c1 + k0;
-  e.p1 = c0 + k0;
-  e.ua = 0.0;
-  e.ub = 1.0 - (side > 0 ? along_y : tx) / s;
-  seg_box(e);
-  el_.push_back(e);
+  sigma[1].ub = 1.0 - (side > 0 ? along_y : tx) / s;
+  seg_box(sigma[1]);
+  el_.push_back(sigma[1]);
   chain_.assign({{0, true}, {1, true}, {2, true}});
   Elem l;
   l.owner = 1;
