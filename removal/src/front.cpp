@@ -558,7 +558,7 @@ void FrontSolver::build_general(const Vec2& c0, const Vec2& c1, bool first, doub
 }
 
 bool FrontSolver::build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, const Sweep& L,
-                                 const std::vector<Edge>& stock, double rin, double rout) {
+                                 const std::vector<Edge>& stock) {
   using geometry::perp_left;
   if (L.is_arc || L.q != c0 || !(L.rho > rho_s)) return false;
   const double rl = L.rho;
@@ -647,14 +647,17 @@ bool FrontSolver::build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, c
   n_ns_ = static_cast<int>(el_.size());
   for (Elem& x : el_) x.on_g = true;
   // every curve of G lies ahead of the line through c0 normal to the step,
-  // so a stock edge wholly behind it meets none
+  // so a stock edge wholly behind it meets none; the others are taken whole
+  // (clipping them to the annulus costs more than the crossings it saves,
+  // and their pieces outside G fail the region tests)
   for (const Edge& ed : stock) {
     if (wholly_behind(ed.a, ed.b, c0, u)) continue;
     Elem x;
     x.p0 = ed.a;
     x.p1 = ed.b;
     x.owner = -1;
-    add_clipped(x, c1, rin, rout);
+    seg_box(x);
+    el_.push_back(x);
   }
   return true;
 }
@@ -765,7 +768,7 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
   // built directly (no curve of G crosses another); otherwise every curve
   // is clipped to the annulus and crossed with the others
   const bool crescent =
-      !first && ex.size() == 1 && crescent_enabled_ && build_crescent(c0, c1, rho_s, ex[0], stock, rin, rout);
+      !first && ex.size() == 1 && crescent_enabled_ && build_crescent(c0, c1, rho_s, ex[0], stock);
   if (crescent) ++crescent_cycles_;
   if (!crescent) {
     el_.clear();

@@ -133,7 +133,7 @@ class FrontSolver {
   /// a piece of L's side), then the stock edges; false (nothing built to
   /// keep) where the conditions for that shape do not hold.
   bool build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, const Sweep& L,
-                      const std::vector<Edge>& stock, double rin, double rout);
+                      const std::vector<Edge>& stock);
   /// The stock state of every region boundary element without a crossing.
   void settle(const StockIndex& locator, const Box& roi);
   void add_clipped(const Elem& e, const Vec2& ck, double rin, double rout);
