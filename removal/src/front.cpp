@@ -549,11 +549,14 @@ void FrontSolver::build_general(const Vec2& c0, const Vec2& c1, bool first, doub
           }))
         continue;
     }
+    // whole: clipping to the annulus saves fewer crossing tests than it
+    // costs, and the pieces outside Σ fail the region tests
     Elem e;
     e.p0 = ed.a;
     e.p1 = ed.b;
     e.owner = -1;
-    add_clipped(e, c1, rin, rout);
+    seg_box(e);
+    el_.push_back(e);
   }
 }
 
