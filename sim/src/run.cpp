@@ -91,15 +91,16 @@ RunResult run(const planner::ToolPath& path, const RunOptions& options) {
 
   const Samples& s = r.samples;
   const double period = path.params.machine.period_s;
-  r.metrics.reserve(s.size());
+  // the metrics array is written (and its pages faulted in, ~10 MB on the
+  // curtain wall) before the clock starts: the removal's time is the engine's
+  r.metrics.assign(s.size(), removal::CycleMetrics{});
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t report_every = std::max<std::size_t>(1, s.size() / progress_steps);
   for (std::size_t k = 0; k < s.size(); ++k) {
     if (options.progress && k % report_every == 0)
       options.progress(static_cast<double>(k) / static_cast<double>(s.size()));
     const double dt = k == 0 ? period : s.t_s[k] - s.t_s[k - 1];
-    r.metrics.push_back(engine->step(Vec2(s.x_mm[k], s.y_mm[k]),
-                                     Vec2(s.vx_mm_per_s[k], s.vy_mm_per_s[k]), dt));
+    r.metrics[k] = engine->step(Vec2(s.x_mm[k], s.y_mm[k]), Vec2(s.vx_mm_per_s[k], s.vy_mm_per_s[k]), dt);
   }
   r.shape = engine->finish();
   r.wall_time_removal_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
