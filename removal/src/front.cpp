@@ -549,15 +549,19 @@ void FrontSolver::build_general(const Vec2& c0, const Vec2& c1, bool first, doub
           }))
         continue;
     }
-    // whole: clipping to the annulus saves fewer crossing tests than it
-    // costs, and the pieces outside Σ fail the region tests
-    Elem e;
-    e.p0 = ed.a;
-    e.p1 = ed.b;
-    e.owner = -1;
-    seg_box(e);
-    el_.push_back(e);
+    add_stock_edge(ed);
   }
+}
+
+void FrontSolver::add_stock_edge(const Edge& ed) {
+  // whole: clipping it to the annulus saves fewer crossing tests than it
+  // costs, and its pieces outside Σ fail the region tests
+  Elem e;
+  e.p0 = ed.a;
+  e.p1 = ed.b;
+  e.owner = -1;
+  seg_box(e);
+  el_.push_back(e);
 }
 
 bool FrontSolver::build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, const Sweep& L,
@@ -650,18 +654,9 @@ bool FrontSolver::build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, c
   n_ns_ = static_cast<int>(el_.size());
   for (Elem& x : el_) x.on_g = true;
   // every curve of G lies ahead of the line through c0 normal to the step,
-  // so a stock edge wholly behind it meets none; the others are taken whole
-  // (clipping them to the annulus costs more than the crossings it saves,
-  // and their pieces outside G fail the region tests)
-  for (const Edge& ed : stock) {
-    if (wholly_behind(ed.a, ed.b, c0, u)) continue;
-    Elem x;
-    x.p0 = ed.a;
-    x.p1 = ed.b;
-    x.owner = -1;
-    seg_box(x);
-    el_.push_back(x);
-  }
+  // so a stock edge wholly behind it meets none
+  for (const Edge& ed : stock)
+    if (!wholly_behind(ed.a, ed.b, c0, u)) add_stock_edge(ed);
   return true;
 }
 

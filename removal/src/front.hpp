@@ -134,6 +134,8 @@ class FrontSolver {
   /// keep) where the conditions for that shape do not hold.
   bool build_crescent(const Vec2& c0, const Vec2& c1, double rho_s, const Sweep& L,
                       const std::vector<Edge>& stock);
+  /// Appends stock edge ed (stock on its left) as an element.
+  void add_stock_edge(const Edge& ed);
   /// The stock state of every region boundary element without a crossing.
   void settle(const StockIndex& locator, const Box& roi);
   void add_clipped(const Elem& e, const Vec2& ck, double rin, double rout);
