@@ -438,8 +438,8 @@ class FastEngine final : public Engine {
         });
         const Vec2 corners[4] = {{tb.x0, tb.y0}, {tb.x1, tb.y0}, {tb.x1, tb.y1}, {tb.x0, tb.y1}};
         if (verts.empty()) {
-          // no stock edge meets the tile: it is all stock or none (most
-          // tiles of a panel: one query, not four)
+          // no stock edge crosses the tile after all: it is all stock or
+          // none, one query tells
           if (!stock_.inside(0.5 * (corners[0] + corners[2]))) continue;
           verts.assign(corners, corners + 4);
         } else {

@@ -269,15 +269,16 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
     const double sq_ = st.empty() ? 0.0 : st[iq].s_mm;
     // the stations within the fit range of Q along the contour: an index
     // window about iq (the stations run in s), unless the contour is short
+    // signed arc length from Q to station i, the short way round
+    auto along = [&](std::size_t i) {
+      double ds = st[i].s_mm - sq_;
+      if (ds > total_len / 2) ds -= total_len;
+      if (ds < -total_len / 2) ds += total_len;
+      return ds;
+    };
     std::vector<std::size_t> window;
     if (total_len > 4.0 * angle_fit_to_mm) {
       const std::size_t n = st.size();
-      auto along = [&](std::size_t i) {
-        double ds = st[i].s_mm - sq_;
-        if (ds > total_len / 2) ds -= total_len;
-        if (ds < -total_len / 2) ds += total_len;
-        return ds;
-      };
       window.push_back(iq);
       for (std::size_t k = 1; k < n && along((iq + k) % n) <= angle_fit_to_mm; ++k) window.push_back((iq + k) % n);
       for (std::size_t k = 1; k < n && along((iq + n - k) % n) >= -angle_fit_to_mm; ++k)
@@ -288,9 +289,7 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
       std::iota(window.begin(), window.end(), std::size_t{0});
     }
     for (const std::size_t i : window) {
-      double ds = st[i].s_mm - sq_;
-      if (ds > total_len / 2) ds -= total_len;
-      if (ds < -total_len / 2) ds += total_len;
+      const double ds = along(i);
       if (-ds >= angle_fit_from_mm && -ds <= angle_fit_to_mm) {
         xi.push_back(-ds);
         yi.push_back(fs.deviation[i].undercut_mm);
