@@ -70,11 +70,6 @@ class FrontSolver {
   FrontResult solve(const Vec2& c0, const Vec2& c1, bool first, double rho_sigma,
                     const std::vector<Sweep>& ex, const std::vector<Edge>& stock, double rin,
                     double rout, const StockIndex& locator, const Box& roi);
-  /// a_e of the last solve's region F (see DepthGauge): the spread of the
-  /// distance to the part over F's vertices and, on each arc piece, the
-  /// point nearest the part (in the direction from the arc's centre to the
-  /// part point nearest that centre: exact for part lines and circles).
-  /// nearest(p) gives the part point nearest to p.
   /// locator.inside(p), answered from the last few queries where p lies in
   /// a disc about one of them that no stock edge meets.
   bool stock_inside(const StockIndex& locator, const Vec2& p);
@@ -83,6 +78,11 @@ class FrontSolver {
   void enable_crescent(bool on) { crescent_enabled_ = on; }
   /// The solves that took the direct construction.
   long crescent_cycles() const { return crescent_cycles_; }
+  /// a_e of the last solve's region F (see DepthGauge): the spread of the
+  /// distance to the part over F's vertices and, on each arc piece, the
+  /// point nearest the part (in the direction from the arc's centre to the
+  /// part point nearest that centre: exact for part lines and circles).
+  /// nearest(p) gives the part point nearest to p.
   template <class Nearest>
   double depth(Nearest&& nearest) const {
     DepthGauge g;
