@@ -255,16 +255,8 @@ inline double box_max_dist2(const Box& b, const Vec2& c) {
   return dx * dx + dy * dy;
 }
 /// Minimum and maximum distance from c to box b.
-inline double box_min_dist(const Box& b, const Vec2& c) {
-  const double dx = std::max({b.x0 - c.x(), 0.0, c.x() - b.x1});
-  const double dy = std::max({b.y0 - c.y(), 0.0, c.y() - b.y1});
-  return std::sqrt(dx * dx + dy * dy);
-}
-inline double box_max_dist(const Box& b, const Vec2& c) {
-  const double dx = std::max(std::abs(b.x0 - c.x()), std::abs(b.x1 - c.x()));
-  const double dy = std::max(std::abs(b.y0 - c.y()), std::abs(b.y1 - c.y()));
-  return std::sqrt(dx * dx + dy * dy);
-}
+inline double box_min_dist(const Box& b, const Vec2& c) { return std::sqrt(box_min_dist2(b, c)); }
+inline double box_max_dist(const Box& b, const Vec2& c) { return std::sqrt(box_max_dist2(b, c)); }
 
 /// Distance from segment [a, b] to box bx (0 if they meet).
 inline double segment_box_distance(const Vec2& a, const Vec2& b, const Box& bx) {
@@ -452,7 +444,8 @@ class PathRecorder {
   Piece cur_;
   int fit_n_ = 0;  ///< samples in the piece at its last refit
   /// (sample index i, sweep of the current arc piece from its first sample
-  /// to sample i) on the current circle, or i = −1
+  /// to sample i) on the current circle, or i = −1; set as the piece grows
+  /// and cleared by refit(), with which every arc piece starts
   std::pair<int, double> older_{-1, 0.0};
 };
 

@@ -419,27 +419,27 @@ class FastEngine final : public Engine {
         const Box tb{ox + i * tile_mm, oy + j * tile_mm, ox + (i + 1) * tile_mm, oy + (j + 1) * tile_mm};
         verts.clear();
         bound.clear();
-        if (!busy[static_cast<std::size_t>(tile_id)]) {
-          // no stock edge meets the tile: all stock or none, and none when
-          // every cell in the stock has an edge (a thin band)
-          if (!stock_.has_inner_cells() || !stock_.inside(Vec2(0.5 * (tb.x0 + tb.x1), 0.5 * (tb.y0 + tb.y1))))
-            continue;
-        }
+        // a tile away from every cell with an edge is all stock or none, and
+        // none when every cell in the stock has an edge (a thin band)
+        const bool busy_tile = busy[static_cast<std::size_t>(tile_id)] != 0;
+        if (!busy_tile && !stock_.has_inner_cells()) continue;
         const Edge* base = stock_.edges().data();
-        stock_.edges_near(tb, [&](int e) {
-          if (stamp[static_cast<std::size_t>(e)] == tile_id) return;
-          stamp[static_cast<std::size_t>(e)] = tile_id;
-          Vec2 a = base[e].a, b = base[e].b;
-          if (clip_to_box(a, b, tb)) {
-            verts.push_back(a);
-            verts.push_back(b);
-            bound.emplace_back(a, b);
-          }
-        });
+        if (busy_tile) {
+          stock_.edges_near(tb, [&](int e) {
+            if (stamp[static_cast<std::size_t>(e)] == tile_id) return;
+            stamp[static_cast<std::size_t>(e)] = tile_id;
+            Vec2 a = base[e].a, b = base[e].b;
+            if (clip_to_box(a, b, tb)) {
+              verts.push_back(a);
+              verts.push_back(b);
+              bound.emplace_back(a, b);
+            }
+          });
+        }
         const Vec2 corners[4] = {{tb.x0, tb.y0}, {tb.x1, tb.y0}, {tb.x1, tb.y1}, {tb.x0, tb.y1}};
         if (verts.empty()) {
-          // no stock edge crosses the tile after all: it is all stock or
-          // none, one query tells
+          // no stock edge crosses the tile: it is all stock or none, one
+          // query tells
           if (!stock_.inside(0.5 * (corners[0] + corners[2]))) continue;
           verts.assign(corners, corners + 4);
         } else {

@@ -768,12 +768,7 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
   const bool crescent =
       !first && ex.size() == 1 && crescent_enabled_ && build_crescent(c0, c1, rho_s, ex[0], stock);
   if (crescent) ++crescent_cycles_;
-  if (!crescent) {
-    el_.clear();
-    chain_.clear();
-    chain_closed_ = false;
-    build_general(c0, c1, first, rho_s, ex, stock, rin, rout);
-  }
+  else build_general(c0, c1, first, rho_s, ex, stock, rin, rout);
   const int n_ns = n_ns_;
   const int n_all = static_cast<int>(el_.size());
 

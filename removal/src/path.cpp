@@ -205,7 +205,6 @@ int PathRecorder::add(const Vec2& c) {
   samples_.push_back(c);
   if (k == 0) {
     cur_ = Piece{};
-    older_ = {-1, 0.0};
     return -1;
   }
   const int n = cur_.last - cur_.first + 1;
@@ -238,7 +237,6 @@ int PathRecorder::add(const Vec2& c) {
     step.last = step.first + 1;
     close(step);
     cur_ = Piece{};
-    older_ = {-1, 0.0};
     cur_.first = k - 2;
     cur_.last = k - 1;
     if (try_start(c)) return static_cast<int>(closed_.size()) - 1;
@@ -246,7 +244,6 @@ int PathRecorder::add(const Vec2& c) {
     Piece done = cur_;
     close(done);
     cur_ = Piece{};
-    older_ = {-1, 0.0};
     cur_.first = k - 1;
     cur_.last = k;
     return static_cast<int>(closed_.size()) - 1;
@@ -256,7 +253,6 @@ int PathRecorder::add(const Vec2& c) {
   done.last = k - 1;
   close(done);
   cur_ = Piece{};
-  older_ = {-1, 0.0};
   cur_.first = k - 1;
   cur_.last = k;
   return static_cast<int>(closed_.size()) - 1;
