@@ -13,6 +13,13 @@ namespace glassgrind::geometry {
 namespace {
 /// Two segments closer than this where they are not neighbours cross (mm).
 constexpr double crossing_tolerance_mm = 1e-7;
+/// Rounding allowed in the running sum of a contour's turning before it is
+/// taken to have gone beyond one full turn (rad); the sum over the whole loop
+/// is a whole number of turns, so only the place of a second round uses it.
+constexpr double winding_tolerance_rad = 1e-9;
+/// A joint turning by more than π minus this doubles straight back (a cusp):
+/// the sign of its turn is rounding, so the winding test says nothing (rad).
+constexpr double cusp_tolerance_rad = 1e-6;
 
 std::string describe(const Vec2& p) { return fmt::format("({:.4f}, {:.4f})", p.x(), p.y()); }
 
@@ -146,6 +153,36 @@ void validate_closed(Contour& c) {
   }
   if (std::abs(c.signed_area_mm2()) <= length_tolerance_mm)
     throw Error("the contour encloses no area (it doubles back on itself)", {c.source, 0, 0});
+  // Winding: a simple closed loop turns by exactly ±2π in all (arc sweeps
+  // plus the turns at the joints; the sum is a whole number of turns). Any
+  // other total goes round more than once (a circle given twice, two circles
+  // touching at the joint) or loops back on itself, which the crossing test
+  // above cannot see where the overlap is at a shared joint.
+  {
+    double turned_rad = 0.0;
+    std::size_t second_round = n;  // first segment beyond one full turn
+    bool cusp = false;             // a joint turning back by ±π: its sign, so the total, is unknown
+    auto joint = [&](const Segment& a, const Segment& b) {
+      const double turn = signed_angle(a.end_tangent(), b.start_tangent());
+      cusp = cusp || std::abs(turn) > pi - cusp_tolerance_rad;
+      turned_rad += turn;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      const Segment& s = c.segments[i];
+      if (i > 0) joint(c.segments[i - 1], s);
+      if (s.is_arc()) turned_rad += s.sweep_rad;
+      if (second_round == n && std::abs(turned_rad) > two_pi + winding_tolerance_rad) second_round = i;
+    }
+    joint(c.segments[n - 1], c.segments[0]);
+    const double turns = std::round(turned_rad / two_pi);
+    // a cusp is left to the planner, which refuses it with the reason
+    if (!cusp && std::abs(turns) != 1.0)
+      throw Error(fmt::format("the contour goes round a second time here: it turns by {:.0f} "
+                              "degrees in all, not 360 (it traverses or overlaps itself; a closed "
+                              "contour goes round once)",
+                              rad_to_deg(turns * two_pi)),
+                  c.location_of(second_round < n ? second_round : n - 1));
+  }
 }
 
 std::vector<Vec2> polygonize(const Contour& c, double chord_tolerance_mm) {

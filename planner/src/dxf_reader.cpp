@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // ASCII DXF reader: a structural check of the whole file, dxflib for the
 // entities, then chaining into closed loops.
+#include <glassgrind/geometry/file.hpp>
 #include <glassgrind/planner/dxf.hpp>
 
 #include <dxflib/dl_creationadapter.h>
@@ -127,6 +128,9 @@ bool is_int_code(int c) {
 /// section and the unit variables.
 Scan scan(std::string_view text, const std::string& file) {
   if (text.empty()) throw Error("the file is empty (0 bytes)", {file, 1, 0});
+  // a UTF-8 byte order mark (some editors and Windows tools write one) is
+  // not part of the first group code; the line count is unchanged
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   if (text.substr(0, 18) == "AutoCAD Binary DXF")
     throw Error("binary DXF is not supported: save the drawing as ASCII DXF", {file, 1, 0});
   Scan out;
@@ -265,6 +269,93 @@ Scan scan(std::string_view text, const std::string& file) {
 
 std::string describe(const RawEntity& e) {
   return e.handle.empty() ? e.type : fmt::format("{} (handle {})", e.type, e.handle);
+}
+
+/// Whether a polyline segment with this chord (mm) and bulge is a line.
+bool straight_bulge_segment(double chord_mm, double bulge) {
+  return std::abs(bulge) <= straight_bulge || 0.5 * std::abs(bulge) * chord_mm <= dxf_straight_sagitta_mm;
+}
+
+/// Radius (mm) of the arc a bulge makes over a chord (mm).
+double bulge_radius_mm(double chord_mm, double bulge) {
+  return chord_mm * (1.0 + bulge * bulge) / (4.0 * std::abs(bulge));
+}
+
+/// Range checks of a supported entity's coordinates, radius and bulges
+/// against max_dxf_coordinate_mm, max_dxf_radius_mm and max_dxf_bulge (unit:
+/// mm per drawing unit), each at the line of its group code. The numbers have
+/// been parsed already (check_entity).
+void check_ranges(const RawEntity& e, const std::string& file, double unit) {
+  auto fail = [&](const std::string& msg, int line) {
+    throw Error(fmt::format("{}: {}", describe(e), msg), {file, line, 0});
+  };
+  auto real = [](const Group& g) { return *parse_real(g.value); };
+  const bool circular = e.type == "ARC" || e.type == "CIRCLE";
+  // polyline vertices (x, y, bulge and the bulge's line) in order
+  struct Vertex {
+    Vec2 p = Vec2::Zero();
+    double bulge = 0.0;
+    int bulge_line = 0;
+  };
+  std::vector<Vertex> vertices;
+  const bool lw = e.type == "LWPOLYLINE";
+  for (std::size_t s = 0; s < e.subs.size(); ++s) {
+    const auto& sub = e.subs[s];
+    // a POLYLINE's VERTEX on the curve (spline frame points are skipped, as
+    // for dxflib below)
+    bool vertex = s > 0 && upper(trim(sub.front().value)) == "VERTEX";
+    if (vertex) {
+      for (const Group& g : sub)
+        if (g.code == 70 && (parse_int(g.value).value_or(0) & vertex_frame_flag)) vertex = false;
+      if (vertex) vertices.emplace_back();
+    }
+    for (const Group& g : sub) {
+      if (g.code >= 10 && g.code <= 37) {
+        const double v = real(g) * unit;
+        if (!(std::abs(v) <= max_dxf_coordinate_mm))
+          fail(fmt::format("coordinate {:g} mm (group {}) is out of range: coordinates beyond "
+                           "+/-{:g} mm are refused",
+                           v, g.code, max_dxf_coordinate_mm),
+               g.line);
+      }
+      if (circular && s == 0 && g.code == 40 && !(std::abs(real(g) * unit) <= max_dxf_radius_mm))
+        fail(fmt::format("radius {:g} mm is out of range: radii beyond {:g} mm (1 km) are refused, "
+                         "no glass is that large",
+                         real(g) * unit, max_dxf_radius_mm),
+             g.line);
+      if (!((lw && s == 0) || vertex)) continue;
+      if (lw && g.code == 10) vertices.emplace_back();
+      if (vertices.empty()) continue;
+      Vertex& v = vertices.back();
+      if (g.code == 10) v.p.x() = real(g) * unit;
+      if (g.code == 20) v.p.y() = real(g) * unit;
+      if (g.code == 42) {
+        v.bulge = real(g);
+        v.bulge_line = g.line;
+        if (!(std::abs(v.bulge) <= max_dxf_bulge))
+          fail(fmt::format("bulge {:g} (group 42) is out of range: beyond +/-{:g}, a near-full "
+                           "circle no drawing means",
+                           v.bulge, max_dxf_bulge),
+               g.line);
+      }
+    }
+  }
+  if (vertices.size() < 2) return;
+  int flags = 0;
+  for (const Group& g : e.subs.front())
+    if (g.code == 70) flags = static_cast<int>(parse_int(g.value).value_or(0));
+  const std::size_t n = vertices.size(), count = (flags & polyline_closed_flag) ? n : n - 1;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Vertex& a = vertices[i];
+    const double chord = (vertices[(i + 1) % n].p - a.p).norm();
+    if (chord <= zero_length_mm || straight_bulge_segment(chord, a.bulge)) continue;
+    const double r = bulge_radius_mm(chord, a.bulge);
+    if (!(r <= max_dxf_radius_mm))
+      fail(fmt::format("bulge {:g} over a chord of {:.4f} mm makes an arc of radius {:g} mm, out "
+                       "of range: radii beyond {:g} mm (1 km) are refused",
+                       a.bulge, chord, r, max_dxf_radius_mm),
+           a.bulge_line);
+  }
 }
 
 /// Checks numbers and declared counts of a supported entity, so that dxflib
@@ -564,8 +655,8 @@ struct Builder {
   }
 
   Segment bulge_segment(const Vec2& a, const Vec2& b, double bulge) const {
-    if (std::abs(bulge) <= straight_bulge) return Segment::line(a, b);
     const double chord = (b - a).norm();
+    if (straight_bulge_segment(chord, bulge)) return Segment::line(a, b);
     const Vec2 u = (b - a) / chord, m = 0.5 * (a + b);
     const double theta = 4.0 * std::atan(bulge);  // signed included angle
     const Vec2 c = m + geometry::perp_left(u) * (0.5 * chord * (1.0 - bulge * bulge) / (2.0 * bulge));
@@ -880,6 +971,7 @@ DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOption
       }
     }
     check_entity(e, file);
+    check_ranges(e, file, unit);
     kept.push_back(&e);
   }
   if (!ignored.empty()) {
@@ -1108,25 +1200,7 @@ DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOption
 
 DxfDrawing read_dxf_file(const std::filesystem::path& path, const DxfOptions& options) {
   const std::string name = path.string();
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw Error(fmt::format("cannot open the drawing: {}", ec ? ec.message() : std::string("no such file")),
-                {name, 0, 0});
-  if (std::filesystem::is_directory(status))
-    throw Error("cannot open the drawing: it is a directory", {name, 0, 0});
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot open the drawing: {}", std::strerror(errno)), {name, 0, 0});
-  std::string text;
-  char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_dxf_file_bytes)
-      throw Error(fmt::format("the drawing is larger than {} MB: refusing to read it",
-                              max_dxf_file_bytes / (1024 * 1024)),
-                  {name, 0, 0});
-  }
-  if (in.bad()) throw Error("cannot read the drawing: read error", {name, 0, 0});
+  const std::string text = read_file(path, max_dxf_file_bytes, "the drawing");
   return read_dxf(text, name, options);
 }
 

@@ -3,6 +3,7 @@
 // One pass, linear in the size of the text; every error is one Error with
 // file:line:column.
 #include <glassgrind/planner/gcode.hpp>
+#include <glassgrind/geometry/file.hpp>
 
 #include <fmt/format.h>
 
@@ -41,6 +42,10 @@ constexpr double gcode_number_tolerance = 1e-6;
 /// refused before they are converted to int.
 constexpr double max_g_code10 = 9999.0;
 constexpr double max_m_code = 999.0;
+/// What an O word at the start of a word says (o100 sub, o100 if, ...).
+constexpr const char* o_word_message =
+    "O words (subroutines and control flow: 'o100 sub', 'o100 call', 'o100 if', 'o100 while', "
+    "...) are not supported: the program must be plain moves";
 
 enum class ReadMode { contour, path };
 
@@ -116,6 +121,9 @@ class LineLexer {
         if (i_ >= line_.size())
           fail("comment not closed: '(' without ')' on this line", static_cast<int>(open) + 1);
         ++i_;
+      } else if (c == ')') {
+        fail("unmatched ')': no comment is open here (a comment is '(' ... ')' on one line)",
+             static_cast<int>(i_) + 1);
       } else if (c == ';') {
         for (std::size_t k = i_; k < line_.size(); ++k)
           if (line_[k] == '\0') binary(k);
@@ -166,6 +174,9 @@ std::vector<Word> parse_words(LineLexer& lex) {
           lex.fail(fmt::format("unexpected character '{}'", c), col);
       }
     }
+    // an O word is followed by text ("o100 sub"): say what it is before
+    // that text is taken for words
+    if (c == 'O') lex.fail(o_word_message, col);
     // the number: [+-] digits [. digits], at least one digit
     std::string text;
     int digits = 0, points = 0, last_col = col;
@@ -277,10 +288,10 @@ class Reader {
     if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 byte order mark
     int line_no = 0;
     while (pos <= text_.size()) {
-      const std::size_t nl = text_.find('\n', pos);
+      // a line ends at LF, CRLF or a lone CR (old Mac files)
+      const std::size_t nl = text_.find_first_of("\r\n", pos);
       const std::size_t end = nl == std::string_view::npos ? text_.size() : nl;
       std::string_view line = text_.substr(pos, end - pos);
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
       ++line_no;
       last_line_ = line_no;
       if (ended_) {
@@ -295,6 +306,7 @@ class Reader {
       }
       if (nl == std::string_view::npos) break;
       pos = nl + 1;
+      if (text_[nl] == '\r' && pos < text_.size() && text_[pos] == '\n') ++pos;  // CRLF
     }
     finish_notes();
   }
@@ -323,6 +335,49 @@ class Reader {
     line_no_ = line_no;
     block_column_ = words.front().column;
     execute(words, lex);
+    if (ended_) check_closed_at_end();
+  }
+
+  /// M2/M30 in contour mode: the feed moves must have come back to their
+  /// start. Refused, like any open contour, at the last move (the one that
+  /// should have closed it), naming the M2/M30 and where the wheel would have
+  /// to return to.
+  void check_closed_at_end() const {
+    if (mode_ != ReadMode::contour || !feed_started_ || retracted_ || origins.empty()) return;
+    const double gap = (pos_ - first_feed_start_).norm();
+    if (gap <= geometry::closure_tolerance_mm) return;
+    throw Error(fmt::format("the contour is open: it ends at {} but starts at {}, a gap of {:.4f} "
+                            "mm (closure tolerance {} mm): the program ends (M{} at line {}, "
+                            "column {}) before the contour closes; a last move back to {} is "
+                            "missing",
+                            fmt_point(pos_), fmt_point(first_feed_start_), gap,
+                            geometry::closure_tolerance_mm, end_code_, line_no_, end_column_,
+                            fmt_point(first_feed_start_)),
+                {file_, origins.back().line, origins.back().column});
+  }
+
+  /// Refuses a coordinate (mm) beyond geometry::max_coordinate_mm, at column.
+  void check_coordinate(double value_mm, char axis, int column) const {
+    if (!(std::abs(value_mm) <= geometry::max_coordinate_mm))
+      fail(fmt::format("{} = {:.4f} mm is out of range: coordinates beyond +/-{:g} mm are refused "
+                       "(no glass is that far out)",
+                       axis, value_mm, geometry::max_coordinate_mm),
+           column);
+  }
+  void check_point(const Vec2& p_mm, const char* what, int column) const {
+    if (!(std::abs(p_mm.x()) <= geometry::max_coordinate_mm &&
+          std::abs(p_mm.y()) <= geometry::max_coordinate_mm))
+      fail(fmt::format("{} {} is out of range: coordinates beyond +/-{:g} mm are refused", what,
+                       fmt_point(p_mm), geometry::max_coordinate_mm),
+           column);
+  }
+  /// Refuses an arc radius (mm) beyond geometry::max_arc_radius_mm, at column.
+  void check_radius(const std::string& name, double radius_mm, int column) const {
+    if (!(radius_mm <= geometry::max_arc_radius_mm))
+      fail(fmt::format("{}: arc radius {:.4f} mm is out of range: radii beyond {:g} mm (1 km) are "
+                       "refused, no glass is that large",
+                       name, radius_mm, geometry::max_arc_radius_mm),
+           column);
   }
 
   SourceLocation at(int column) const { return {file_, line_no_, column}; }
@@ -362,7 +417,7 @@ class Reader {
         case 'A': case 'B': case 'C': case 'U': case 'V': case 'W':
           fail(fmt::format("{} word: only the X and Y axes are supported (2D contour)", w.letter),
                w.column);
-        case 'O': fail("O words (subroutines, loops) are not supported", w.column);
+        case 'O': fail(o_word_message, w.column);
         default: fail(fmt::format("unknown word '{}'", lex.quote(w.column)), w.column);
       }
       by_letter[k] = &w;  // parse_words let each letter through once
@@ -383,6 +438,8 @@ class Reader {
       if (m == 2 || m == 30) {
         ended_ = true;
         end_line_ = line_no_;
+        end_code_ = m;
+        end_column_ = w.column;
       } else {
         note_once("M", "M words ignored (M2 and M30 end the program)");
       }
@@ -488,6 +545,8 @@ class Reader {
     Vec2 target = pos_;
     if (const Word* x = word('X')) target.x() = absolute_ ? x->value * unit_mm_ : pos_.x() + x->value * unit_mm_;
     if (const Word* y = word('Y')) target.y() = absolute_ ? y->value * unit_mm_ : pos_.y() + y->value * unit_mm_;
+    if (const Word* x = word('X')) check_coordinate(target.x(), 'X', x->column);
+    if (const Word* y = word('Y')) check_coordinate(target.y(), 'Y', y->column);
 
     switch (motion_) {
       case Motion::rapid: rapid(target, motion_column); break;
@@ -587,6 +646,7 @@ class Reader {
     if (r) {
       const double radius = std::abs(r->value) * unit_mm_;
       if (radius <= zero_move_tolerance_mm) fail(fmt::format("{} with R = 0: zero-radius arc", name), r->column);
+      check_radius(name, radius, r->column);
       if (chord <= zero_move_tolerance_mm)
         fail(fmt::format("{} with R cannot make a full circle (the end point is the start "
                          "point): use I and J",
@@ -617,6 +677,7 @@ class Reader {
       const double r0 = (s - c).norm(), r1 = (e - c).norm();
       if (r0 <= zero_move_tolerance_mm)
         fail(fmt::format("{}: zero-radius arc (the centre is the start point)", name), column);
+      check_radius(name, r0, (i ? i : j)->column);
       const double tol = std::max(arc_radius_tolerance_mm, arc_radius_tolerance_fraction * r0);
       if (std::abs(r1 - r0) > tol)
         fail(fmt::format("{}: inconsistent arc: the start point is {:.4f} mm from the centre but "
@@ -703,6 +764,8 @@ class Reader {
       ij = -*last_spline_pq_;
     }
     const Vec2 pq = Vec2(p->value, q->value) * unit_mm_;
+    check_point(pos_ + ij, "G5: the first control point", i ? i->column : column);
+    check_point(target + pq, "G5: the second control point", p->column);
     const geometry::CubicBezier bez{pos_, pos_ + ij, target + pq, target};
     push_curve(bez, column);
     last_spline_pq_ = pq;
@@ -716,6 +779,7 @@ class Reader {
       fail("G5.1 needs both I and J (the control point, as an offset from the start point)",
            i ? i->column : j ? j->column : column);
     const Vec2 ctrl = pos_ + Vec2(i->value, j->value) * unit_mm_;
+    check_point(ctrl, "G5.1: the control point", i->column);
     // the quadratic as a cubic (degree elevation)
     const geometry::CubicBezier bez{pos_, pos_ + (2.0 / 3.0) * (ctrl - pos_),
                                     target + (2.0 / 3.0) * (ctrl - target), target};
@@ -755,6 +819,8 @@ class Reader {
   bool ended_ = false;
   bool noted_after_end_ = false;
   int end_line_ = 0;
+  int end_code_ = 0;    ///< 2 or 30
+  int end_column_ = 0;  ///< of the M2/M30 word
   Vec2 first_feed_start_ = Vec2::Zero();
   std::optional<Vec2> last_spline_pq_;
   int line_no_ = 0;
@@ -820,26 +886,7 @@ GcodePath read_gcode_path(std::string_view text, std::string filename,
 
 GcodeProgram read_gcode_file(const std::filesystem::path& path, const GcodeReadOptions& options) {
   const std::string name = path.string();
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw Error(fmt::format("cannot open the program: {}",
-                            ec ? ec.message() : std::string("no such file")),
-                {name, 0, 0});
-  if (std::filesystem::is_directory(status))
-    throw Error("cannot open the program: it is a directory", {name, 0, 0});
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot open the program: {}", std::strerror(errno)), {name, 0, 0});
-  std::string text;
-  char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_gcode_file_bytes)
-      throw Error(fmt::format("the program is larger than {} MB: refusing to read it",
-                              max_gcode_file_bytes / (1024 * 1024)),
-                  {name, 0, 0});
-  }
-  if (in.bad()) throw Error("cannot read the program: read error", {name, 0, 0});
+  const std::string text = read_file(path, max_gcode_file_bytes, "the program");
   if (text.empty()) throw Error("the file is empty (0 bytes)", {name, 1, 1});
   return read_gcode(text, name, options);
 }

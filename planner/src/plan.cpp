@@ -22,6 +22,18 @@ constexpr double joint_snap_tolerance_mm = 1e-6;
 constexpr double min_fallback_radius_ratio = 0.5;
 /// Trimmed offset elements shorter than this mean the wheel does not fit (mm).
 constexpr double min_trimmed_length_mm = 1e-6;
+/// Resolution of part-program coordinates (mm): CAM writes 4 to 6 decimals,
+/// so points that should be collinear lie off their line by up to about this.
+/// A joint whose turn moves the shorter of its two elements sideways by no
+/// more than this (|turn| × length) is straight within that rounding: tangent,
+/// whatever the sign of its turn and planner.tangent_tolerance_rad, and never
+/// refused as a concave corner.
+constexpr double coordinate_resolution_mm = 1e-5;
+/// ... provided it turns by at most this (rad): a larger turn on a tiny
+/// element is a real corner (the path would kink there), and up to it the
+/// offset elements' meeting point is found halfway between their ends to
+/// within R_T·turn²/4 (2e-5 mm for R_T = 75 mm).
+constexpr double max_rounding_turn_rad = 1e-3;
 
 Vec2 world_from_local(const Joint& j, const Vec2& p) {
   // local x = −t_in, local y = outward normal of the incoming edge
@@ -37,10 +49,21 @@ Segment arc_between(const Vec2& center, double radius, const Vec2& from, const V
   return s;
 }
 
+/// Arc length of p, a point on seg, from seg's start. A point at seg's own
+/// start (as_end false) or end (as_end true) maps to 0 or the whole length:
+/// on a full circle start and end are one point, which project() alone cannot
+/// tell apart.
+double arc_length_along(const Segment& seg, const Vec2& p, bool as_end) {
+  if (!as_end && (p - seg.start).norm() <= joint_snap_tolerance_mm) return 0.0;
+  if (as_end && (p - seg.end).norm() <= joint_snap_tolerance_mm) return seg.length_mm();
+  if (seg.is_line()) return (p - seg.start).dot(seg.tangent_at(0));
+  return seg.project(p);
+}
+
 /// Rebuilds seg between new end points that lie on it (arc length order kept).
 Segment trim(const Segment& seg, const Vec2& from, const Vec2& to) {
   if (seg.is_line()) return Segment::line(from, to);
-  const double s0 = seg.project(from), s1 = seg.project(to);
+  const double s0 = arc_length_along(seg, from, false), s1 = arc_length_along(seg, to, true);
   Segment out = Segment::arc(seg.center, seg.radius_mm, seg.angle_at(s0),
                              (seg.ccw() ? 1.0 : -1.0) * (s1 - s0) / seg.radius_mm);
   out.start = from;
@@ -48,9 +71,12 @@ Segment trim(const Segment& seg, const Vec2& from, const Vec2& to) {
   return out;
 }
 
-double arc_length_along(const Segment& seg, const Vec2& p) {
-  if (seg.is_line()) return (p - seg.start).dot(seg.tangent_at(0));
-  return seg.project(p);
+/// Whether the joint of in and out, turning by turn_rad, is straight within
+/// the rounding of the coordinates (see coordinate_resolution_mm).
+bool straight_within_rounding(const Segment& in, const Segment& out, double turn_rad) {
+  const double shorter_mm = std::min(in.length_mm(), out.length_mm());
+  return std::abs(turn_rad) <= max_rounding_turn_rad &&
+         std::abs(turn_rad) * shorter_mm <= coordinate_resolution_mm;
 }
 
 double centripetal_limit(const Segment& seg, double a_axis) {
@@ -273,8 +299,10 @@ Joint classify_joint(const Segment& in, const Segment& out, double tangent_toler
   j.kind = kind_of(in, out);
   j.turn_rad = geometry::signed_angle(j.t_in, j.t_out);
   j.phi_rad = 0.5 * (geometry::pi - j.turn_rad);
-  if (std::abs(j.turn_rad) <= tangent_tolerance_rad) j.convexity = Convexity::tangent;
-  else j.convexity = j.turn_rad > 0 ? Convexity::convex : Convexity::concave;
+  if (std::abs(j.turn_rad) <= tangent_tolerance_rad || straight_within_rounding(in, out, j.turn_rad))
+    j.convexity = Convexity::tangent;
+  else
+    j.convexity = j.turn_rad > 0 ? Convexity::convex : Convexity::concave;
   return j;
 }
 
@@ -321,7 +349,17 @@ ToolPath plan(const Contour& part_in, const PlanParams& params) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = (i + 1) % n;
     joints[i] = classify_joint(work.segments[i], work.segments[k], params.planner.tangent_tolerance_rad);
-    if (joints[i].turn_rad < 0.0) {
+    if (joints[i].turn_rad < 0.0 &&
+        straight_within_rounding(work.segments[i], work.segments[k], joints[i].turn_rad)) {
+      // straight within rounding: the offset elements overlap by R_T·|turn|
+      // at most and, to second order in the turn, meet halfway between their
+      // ends; intersecting them would divide rounding by rounding
+      if ((off[k].start - off[i].end).norm() > joint_snap_tolerance_mm) {
+        const Vec2 pt = 0.5 * (off[i].end + off[k].start);
+        end_pt[i] = pt;
+        start_pt[k] = pt;
+      }
+    } else if (joints[i].turn_rad < 0.0) {
       const auto pt = concave_meeting_point(off[i], off[k]);
       if (!pt)
         throw Error(fmt::format("the wheel (R_T = {:.3f} mm) cannot fit the concave corner at "
@@ -333,8 +371,8 @@ ToolPath plan(const Contour& part_in, const PlanParams& params) {
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const double s0 = arc_length_along(off[i], start_pt[i]);
-    const double s1 = arc_length_along(off[i], end_pt[i]);
+    const double s0 = arc_length_along(off[i], start_pt[i], false);
+    const double s1 = arc_length_along(off[i], end_pt[i], true);
     if (s1 - s0 < min_trimmed_length_mm)
       throw Error(fmt::format("the wheel (R_T = {:.3f} mm) does not fit here: between its "
                               "concave corners this element leaves no room for the wheel centre",

@@ -363,3 +363,63 @@ TEST_CASE("DXF options are validated", "[planner][dxf]") {
   o.curve_tolerance_mm = 0.0;
   REQUIRE_THROWS_WITH(read_dxf_file(dxf_dir + "circle.dxf", o), Catch::Contains("curve_tolerance_mm"));
 }
+
+TEST_CASE("a DXF with a UTF-8 byte order mark is read like one without", "[planner][dxf][bom]") {
+  const std::string text = drawing(dxf_line(0, 0, 100, 0) + dxf_line(100, 0, 100, 50) +
+                                   dxf_line(100, 50, 0, 50) + dxf_line(0, 50, 0, 0));
+  const auto plain = read_dxf(text, "plain.dxf");
+  const auto bom = read_dxf("\xEF\xBB\xBF" + text, "bom.dxf");
+  REQUIRE(bom.contour.segments.size() == 4);
+  CHECK(bom.contour.signed_area_mm2() == Approx(plain.contour.signed_area_mm2()));
+  CHECK(bom.contour.origins[0].line == plain.contour.origins[0].line);
+  // the lines still count from the first: an error after the BOM is at its line
+  REQUIRE_THROWS_WITH(read_dxf("\xEF\xBB\xBF" "0\nSECTION\n2\nENTITIES\n0\nCIRCLE\n8\n0\n10\n1\n20\n1\n40\n0\n0\nENDSEC\n0\nEOF\n", "bom.dxf"),
+                      Catch::StartsWith("bom.dxf:6:") && Catch::Contains("radius 0 is not positive"));
+}
+
+TEST_CASE("DXF coordinates, radii and bulges beyond their bounds are refused at their group code",
+          "[planner][dxf][range]") {
+  struct Bad {
+    const char* name;
+    std::string text;
+    std::string where;
+    std::string message;
+  };
+  auto lwpolyline = [](const std::string& bulge) {
+    // a 100 x 50 rectangle; the first edge carries the bulge (group 42 on line 17)
+    return drawing(dxf({{0, "LWPOLYLINE"}, {8, "0"}, {90, "4"}, {70, "1"}, {10, "0"}, {20, "0"},
+                        {42, bulge}, {10, "100"}, {20, "0"}, {10, "100"}, {20, "50"}, {10, "0"},
+                        {20, "50"}}));
+  };
+  const std::vector<Bad> cases = {
+      {"circle of radius 1e300", drawing(dxf({{0, "CIRCLE"}, {8, "0"}, {10, "0"}, {20, "0"}, {40, "1e300"}})),
+       "cut.dxf:13:", "radius"},
+      {"arc of radius 2 km", drawing(dxf({{0, "ARC"}, {8, "0"}, {10, "0"}, {20, "0"}, {40, "2000000"},
+                                          {50, "0"}, {51, "90"}})),
+       "cut.dxf:13:", "radius"},
+      {"circle far out", drawing(dxf({{0, "CIRCLE"}, {8, "0"}, {10, "1e12"}, {20, "0"}, {40, "10"}})),
+       "cut.dxf:9:", "out of range"},
+      {"line far out", drawing(dxf_line(0, 0, 100, 0) + dxf({{0, "LINE"}, {8, "0"}, {10, "100"}, {20, "0"},
+                                                              {11, "0"}, {21, "-3e7"}})),
+       "cut.dxf:27:", "out of range"},
+      {"bulge of 1e12", lwpolyline("1e12"), "cut.dxf:17:", "bulge"},
+      {"bulge of a 2.5 km radius", lwpolyline("0.00001"), "cut.dxf:17:", "radius"},
+  };
+  for (const auto& bad : cases) {
+    INFO(bad.name);
+    CHECK_THROWS_WITH(read_dxf(bad.text, "cut.dxf"),
+                      Catch::StartsWith(bad.where) && Catch::Contains(bad.message));
+  }
+  // in metres, 2 km of coordinates is too far although the number is small
+  const std::string head = dxf({{0, "SECTION"}, {2, "HEADER"}, {9, "$INSUNITS"}, {70, "6"}, {0, "ENDSEC"}});
+  CHECK_THROWS_WITH(read_dxf(drawing(dxf({{0, "CIRCLE"}, {8, "0"}, {10, "20000"}, {20, "0"}, {40, "1"}}), head), "m.dxf"),
+                    Catch::Contains("out of range"));
+  // bounds are inclusive of real parts: a bulge of 1 (a half circle) and a 1 km radius read
+  CHECK_NOTHROW(read_dxf(lwpolyline("1"), "ok.dxf"));
+  CHECK_NOTHROW(read_dxf(drawing(dxf({{0, "CIRCLE"}, {8, "0"}, {10, "0"}, {20, "0"}, {40, "1000000"}})), "ok.dxf"));
+  // a bulge that rounding left on a straight edge (sagitta 5e-7 mm) is a line
+  const auto d = read_dxf(lwpolyline("1e-8"), "ok.dxf");
+  CHECK(d.contour.segments.size() == 4);
+  CHECK(std::all_of(d.contour.segments.begin(), d.contour.segments.end(),
+                    [](const geometry::Segment& s) { return s.is_line(); }));
+}

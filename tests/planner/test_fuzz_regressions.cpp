@@ -77,9 +77,10 @@ TEST_CASE("every DXF fuzz regression and seed is read and planned or refused wit
 TEST_CASE("a huge spline runs out of the curve-fit budget with an Error, not a hang",
           "[planner][fuzz]") {
   SECTION("G5 in G-code") {
-    // a cubic 2e8 mm across: bounded by the budget, refused at its block
+    // a cubic 1e7 mm across (the largest coordinates read): bounded by the
+    // budget, refused at its block
     const std::string text =
-        "G0 X0 Y0\nG1 X100000000\nG5 I100000000 J0 P100000000 Q0 X100000000 Y200000000\n"
+        "G0 X0 Y0\nG1 X5000000\nG5 I5000000 J0 P5000000 Q0 X5000000 Y10000000\n"
         "G1 X0 Y0\nM2\n";
     planner::GcodeReadOptions o;
     o.max_curve_evaluations = 20'000;
@@ -88,7 +89,7 @@ TEST_CASE("a huge spline runs out of the curve-fit budget with an Error, not a h
   }
   SECTION("a circle-sized ELLIPSE in DXF") {
     const std::string text =
-        "0\nSECTION\n2\nENTITIES\n0\nELLIPSE\n8\n0\n10\n50\n20\n20\n30\n0\n11\n307179586\n21\n0\n"
+        "0\nSECTION\n2\nENTITIES\n0\nELLIPSE\n8\n0\n10\n50\n20\n20\n30\n0\n11\n9000000\n21\n0\n"
         "31\n0\n40\n1\n41\n0\n42\n6.283185307179586\n0\nENDSEC\n0\nEOF\n";
     planner::DxfOptions o;
     o.max_curve_evaluations = 20'000;

@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <string>
@@ -465,4 +467,83 @@ TEST_CASE("reader options are validated", "[planner][gcode]") {
   GcodeReadOptions o;
   o.curve_tolerance_mm = 0.0;
   REQUIRE_THROWS_WITH(read_gcode(rectangle(), "r.ngc", o), Catch::Contains("curve_tolerance_mm"));
+}
+
+TEST_CASE("a stray ')' is reported as unmatched at its column", "[planner][gcode][messages]") {
+  REQUIRE_THROWS_WITH(read_gcode("G0 X0 Y0\nG1 X10 ) Y5\n", "paren.ngc"),
+                      Catch::StartsWith("paren.ngc:2:8:") && Catch::Contains("unmatched ')'"));
+  REQUIRE_THROWS_WITH(read_gcode("G0 X0 Y0\n) G1 X10\n", "paren.ngc"),
+                      Catch::StartsWith("paren.ngc:2:1:") && Catch::Contains("unmatched ')'"));
+  // a ')' inside a comment closes it and is fine
+  CHECK(read_gcode("(a comment) G0 X0 Y0\n" + rectangle_moves, "paren.ngc").contour.segments.size() == 4);
+}
+
+TEST_CASE("O-word subroutines and control flow are refused as such at the O", "[planner][gcode][messages]") {
+  for (const std::string line : {"o100 sub", "O100 SUB", "  o200 if [#1 GT 0]", "o100 call", "o300 while [1]"}) {
+    INFO(line);
+    const int column = static_cast<int>(line.find_first_not_of(' ')) + 1;
+    REQUIRE_THROWS_WITH(read_gcode("G0 X0 Y0\n" + line + "\n" + rectangle_moves, "o.ngc"),
+                        Catch::StartsWith(fmt::format("o.ngc:2:{}:", column)) &&
+                            Catch::Contains("O words") && Catch::Contains("subroutines") &&
+                            Catch::Contains("not supported"));
+  }
+}
+
+TEST_CASE("CR-only line ends (old Mac files) read like LF ones", "[planner][gcode][messages]") {
+  std::string lf = "%\nG21 G90 (a rectangle)\nG0 X0 Y0\nG1 X100 Y0\nG1 X100 Y50\nG1 X0 Y50\nG1 X0 Y0\nM2\n%\n";
+  std::string cr = lf, crlf;
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  for (char ch : lf) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+  const auto a = read_gcode(lf, "lf.ngc");
+  for (const std::string& text : {cr, crlf, cr.substr(0, cr.size() - 1)}) {
+    const auto b = read_gcode(text, "cr.ngc");
+    REQUIRE(b.contour.segments.size() == a.contour.segments.size());
+    for (std::size_t i = 0; i < a.contour.segments.size(); ++i) {
+      CHECK(near(b.contour.segments[i].start, a.contour.segments[i].start));
+      CHECK(near(b.contour.segments[i].end, a.contour.segments[i].end));
+      CHECK(b.contour.origins[i].line == a.contour.origins[i].line);
+    }
+  }
+  // the line numbers of errors count CRs
+  REQUIRE_THROWS_WITH(read_gcode("G0 X0 Y0\rG1 X10\rG1 X1 X2\r", "cr.ngc"),
+                      Catch::StartsWith("cr.ngc:3:7:") && Catch::Contains("X word repeated"));
+}
+
+TEST_CASE("M2 or M30 before the contour closes says so, and where it must return to",
+          "[planner][gcode][messages]") {
+  // refused at the last move, the one that should have closed the contour
+  REQUIRE_THROWS_WITH(read_gcode("G0 X0 Y0\nG1 X100\nG1 Y50\nG1 X0\nM30\n", "end.ngc"),
+                      Catch::StartsWith("end.ngc:4:1: the contour is open") &&
+                          Catch::Contains("the program ends (M30 at line 5, column 1) before the contour closes") &&
+                          Catch::Contains("a last move back to (0.0000, 0.0000) is missing") &&
+                          Catch::Contains("(0.0000, 50.0000)"));
+  REQUIRE_THROWS_WITH(read_gcode("G0 X0 Y0\nG1 X100\nG1 Y50 M2\n", "end.ngc"),
+                      Catch::StartsWith("end.ngc:3:1:") && Catch::Contains("(M2 at line 3, column 8)"));
+  // the move on the M30's own line comes first: this one closes
+  CHECK(read_gcode("G0 X0 Y0\nG1 X100\nG1 Y50\nG1 X0\nG1 Y0 M30\n", "end.ngc").contour.segments.size() == 4);
+  // path mode needs no closed contour
+  CHECK(read_gcode_path("G0 X0 Y0\nG1 X100\nM30\n", "end.ngc").segments.size() == 1);
+}
+
+TEST_CASE("coordinates and radii beyond the bound are refused at their word", "[planner][gcode][range]") {
+  const std::string pre = "G0 X0 Y0\n";
+  const std::vector<BadProgram> cases = {
+      {"X far out", pre + "G1 X20000000\n", "bad.ngc:2:4:", "out of range"},
+      {"Y far out", pre + "G1 X10 Y-20000000\n", "bad.ngc:2:8:", "out of range"},
+      {"incremental walk out", "G91\n" + pre + "G1 X9000000\nG1 X9000000\n", "bad.ngc:4:4:",
+       "out of range"},
+      {"inch", "G20\n" + pre + "G1 X500000\n", "bad.ngc:3:4:", "out of range"},
+      {"huge I/J full circle", pre + "G1 X100\nG3 X100 Y0 I-5000000 J0\n", "bad.ngc:3:12:",
+       "radius"},
+      {"huge R", pre + "G1 X100\nG3 X0 Y0 R-2000000\n", "bad.ngc:3:10:", "radius"},
+      {"far spline control point", pre + "G5 I0 J50000000 P0 Q1 X10 Y0\n", "bad.ngc:2:4:",
+       "out of range"},
+  };
+  for (const auto& bad : cases) {
+    INFO(bad.name);
+    CHECK_THROWS_WITH(read_gcode(bad.text, "bad.ngc"),
+                      Catch::StartsWith(bad.where) && Catch::Contains(bad.message));
+  }
+  // a radius of 1 km is still an arc
+  CHECK_NOTHROW(read_gcode(pre + "G1 X100\nG3 X0 Y0 R1000000\nM2\n", "ok.ngc"));
 }

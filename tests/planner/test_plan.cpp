@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Compensation, transitions and the feed plan on whole contours.
 #include <glassgrind/geometry/error.hpp>
+#include <glassgrind/planner/dxf.hpp>
+#include <glassgrind/planner/gcode.hpp>
 #include <glassgrind/planner/plan.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <string>
 
 using namespace glassgrind;
 using namespace glassgrind::planner;
@@ -259,4 +264,169 @@ TEST_CASE("line-arc corners use the arc's tangent at Q (eq 28)", "[planner][corn
   CHECK((it->q2 - (q + 10.0 * arc.start_tangent())).norm() < 1e-12);
   // E is the start of the offset arc: R + R_T from its centre
   CHECK((it->e - centre).norm() == Approx(475.0).margin(1e-9));
+}
+
+namespace {
+
+/// Sum of the lengths of the path's edge moves (the offset contour, mm).
+double edge_length_mm(const ToolPath& path) {
+  double sum = 0.0;
+  for (const Move& m : path.moves)
+    if (m.role == MoveRole::edge) sum += m.seg.length_mm();
+  return sum;
+}
+
+/// Checks a planned full circle of radius r about c: every edge is an arc of
+/// r + R_T about c turning the circle's way, and they add up to the whole
+/// offset circle.
+void check_circle_path(const ToolPath& path, const Vec2& c, double r, bool ccw) {
+  const double rt = path.params.wheel.radius_mm;
+  CHECK(path.part_ccw == ccw);
+  for (const Move& m : path.moves) {
+    if (m.role != MoveRole::edge) continue;
+    REQUIRE(m.seg.is_arc());
+    CHECK((m.seg.center - c).norm() < 1e-9);
+    CHECK(m.seg.radius_mm == Approx(r + rt));
+    CHECK(m.seg.ccw() == ccw);
+  }
+  CHECK(edge_length_mm(path) == Approx(geometry::two_pi * (r + rt)).epsilon(1e-12));
+  CHECK(path.corners.empty());
+}
+
+/// A G-code program through the points, written at 6 decimals as CAM does.
+std::string program_through(const std::vector<Vec2>& pts) {
+  std::string text = fmt::format("G0 X{:.6f} Y{:.6f}\n", pts[0].x(), pts[0].y());
+  for (std::size_t i = 1; i <= pts.size(); ++i) {
+    const Vec2& p = pts[i % pts.size()];
+    text += fmt::format("G1 X{:.6f} Y{:.6f}\n", p.x(), p.y());
+  }
+  return text + "M2\n";
+}
+
+}  // namespace
+
+TEST_CASE("a full clockwise circle plans like the counter-clockwise one and the two halves",
+          "[planner][orientation][circle]") {
+  const auto ccw = read_gcode("G0 X100 Y0\nG3 X100 Y0 I-100 J0\nM2\n", "ccw.ngc");
+  const auto cw = read_gcode("G0 X100 Y0\nG2 X100 Y0 I-100 J0\nM2\n", "cw.ngc");
+  const auto halves =
+      read_gcode("G0 X100 Y0\nG2 X-100 Y0 I-100 J0\nG2 X100 Y0 I100 J0\nM2\n", "halves.ngc");
+  for (Strategy s : {Strategy::four_arc, Strategy::pivot, Strategy::extend}) {
+    const ToolPath a = plan(ccw.contour, params_with(s));
+    const ToolPath b = plan(cw.contour, params_with(s));
+    const ToolPath h = plan(halves.contour, params_with(s));
+    check_circle_path(a, {0, 0}, 100.0, true);
+    check_circle_path(b, {0, 0}, 100.0, false);
+    check_circle_path(h, {0, 0}, 100.0, false);
+    CHECK(b.length_mm() == Approx(a.length_mm()).epsilon(1e-12));
+    CHECK(b.length_mm() == Approx(h.length_mm()).epsilon(1e-12));
+    CHECK(b.duration_s() == Approx(a.duration_s()).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("a CIRCLE mirrored by extrusion -Z plans like the plain one", "[planner][orientation][circle][dxf]") {
+  auto circle = [](const std::string& extrusion) {
+    return "0\nSECTION\n2\nENTITIES\n0\nCIRCLE\n8\n0\n10\n300\n20\n200\n30\n0\n40\n250\n" +
+           extrusion + "0\nENDSEC\n0\nEOF\n";
+  };
+  const auto plain = read_dxf(circle(""), "plain.dxf");
+  const auto mirrored = read_dxf(circle("210\n0\n220\n0\n230\n-1\n"), "mirrored.dxf");
+  CHECK(plain.contour.is_ccw());
+  CHECK_FALSE(mirrored.contour.is_ccw());  // seen from +Z the OCS circle runs clockwise
+  const ToolPath a = plan(plain.contour, PlanParams{});
+  const ToolPath b = plan(mirrored.contour, PlanParams{});
+  check_circle_path(a, {300, 200}, 250.0, true);
+  check_circle_path(b, {-300, 200}, 250.0, false);  // the OCS x axis points to world -x
+  CHECK(b.length_mm() == Approx(a.length_mm()).epsilon(1e-12));
+}
+
+TEST_CASE("points collinear to the micrometre are a straight edge, not a concave corner",
+          "[planner][concave][rounding]") {
+  // a 1000 x 600 rectangle whose slanted top edge, from (1000, 600) to
+  // (0, 650), is written as 80 equal steps at 6 decimals: exactly collinear
+  // in decimal, a turn of about -1e-15 rad either way in binary
+  std::vector<Vec2> pts = {{0, 0}, {1000, 0}};
+  const int steps = 80;
+  for (int k = 0; k < steps; ++k) pts.push_back({1000.0 - k * 12.5, 600.0 + k * 0.625001});
+  pts.push_back({0, 600.0 + steps * 0.625001});
+  SECTION("exactly collinear in decimal") {
+    const auto prog = read_gcode(program_through(pts), "slant.ngc");
+    const ToolPath path = plan(prog.contour, PlanParams{});
+    CHECK(path.corners.size() == 4);  // the rectangle's own corners
+    for (const CornerRecord& c : path.corners) CHECK(c.convexity == Convexity::convex);
+    for (const Move& m : path.moves) {
+      if (m.role != MoveRole::edge) continue;
+      for (double f : {0.0, 0.5, 1.0})
+        CHECK(distance_to_contour(prog.contour, m.seg.point_at(f * m.seg.length_mm())) ==
+              Approx(75.0).margin(1e-6));
+    }
+  }
+  SECTION("a point 1e-6 mm off the line, either way") {
+    for (double off : {1e-6, -1e-6}) {
+      std::vector<Vec2> q = pts;
+      q[40].y() += off;
+      const ToolPath path = plan(read_gcode(program_through(q), "slant.ngc").contour, PlanParams{});
+      CHECK(path.corners.size() == 4);
+    }
+  }
+  SECTION("a real dent of 1 um over 1 mm is still a concave corner") {
+    std::vector<Vec2> q = {{0, 0}, {500, 0}, {500.5, 0.001}, {501, 0}, {1000, 0}, {1000, 600}, {0, 600}};
+    const ToolPath path = plan(polygon(q), PlanParams{});
+    CHECK(std::count_if(path.corners.begin(), path.corners.end(), [](const CornerRecord& c) {
+            return c.convexity == Convexity::concave;
+          }) == 1);
+  }
+}
+
+TEST_CASE("an arc of 10 m radius written as 0.063 mm chords at 6 decimals plans", "[planner][concave][rounding]") {
+  // a 100 x 60 rectangle whose top edge, from (100, 60) to (0, 60), is an arc
+  // of 10 m radius bulging out of the part (convex) or into it (concave)
+  const double r = 10000.0, chord = 0.063;
+  for (double side : {1.0, -1.0}) {
+    INFO((side > 0 ? "convex" : "concave"));
+    const Vec2 c(50.0, 60.0 - side * std::sqrt(r * r - 50.0 * 50.0));
+    const double a0 = geometry::angle_of(Vec2(100, 60) - c), a1 = geometry::angle_of(Vec2(0, 60) - c);
+    const int n = static_cast<int>(std::ceil(std::abs(a1 - a0) * r / chord));
+    std::vector<Vec2> pts = {{0, 0}, {100, 0}};
+    for (int k = 0; k <= n; ++k) pts.push_back(c + r * geometry::unit(a0 + (a1 - a0) * k / n));
+    const auto prog = read_gcode(program_through(pts), "arc.ngc");
+    REQUIRE(prog.contour.segments.size() == static_cast<std::size_t>(n) + 3);
+    // with no angular tangent tolerance at all, rounding alone keeps the chords tangent
+    for (double tangent_tolerance_rad : {PlannerOptions{}.tangent_tolerance_rad, 0.0}) {
+      PlanParams p;
+      p.planner.tangent_tolerance_rad = tangent_tolerance_rad;
+      const ToolPath path = plan(prog.contour, p);
+      // only the rectangle's four corners are corners; the chords are one smooth edge
+      CHECK(path.corners.size() == 4);
+      for (const Move& m : path.moves) {
+        if (m.role != MoveRole::edge || !m.seg.is_line()) continue;
+        CHECK(distance_to_contour(prog.contour, m.seg.point_at(0.5 * m.seg.length_mm())) ==
+              Approx(75.0).margin(1e-3));
+      }
+    }
+  }
+}
+
+TEST_CASE("a full circle given twice is refused where it goes round the second time",
+          "[planner][contour][winding]") {
+  REQUIRE_THROWS_WITH(
+      read_gcode("G0 X100 Y0\nG3 X100 Y0 I-100 J0\nG3 X100 Y0 I-100 J0\nM2\n", "twice.ngc"),
+      Catch::StartsWith("twice.ngc:3:1:") && Catch::Contains("goes round a second time") &&
+          Catch::Contains("720"));
+  REQUIRE_THROWS_WITH(
+      read_gcode("G0 X100 Y0\nG2 X100 Y0 I-100 J0\nG2 X100 Y0 I-100 J0\nM2\n", "twice.ngc"),
+      Catch::StartsWith("twice.ngc:3:1:") && Catch::Contains("goes round a second time"));
+  // and plan() refuses the contour however it was made
+  Contour c;
+  c.source = "twice";
+  c.segments = {Segment::arc({0, 0}, 100.0, 0.0, geometry::two_pi),
+                Segment::arc({0, 0}, 100.0, 0.0, geometry::two_pi)};
+  for (auto& s : c.segments) s.end = s.start;
+  c.origins = {{1, 1}, {2, 1}};
+  REQUIRE_THROWS_WITH(plan(c, PlanParams{}),
+                      Catch::StartsWith("twice:2:1:") && Catch::Contains("goes round a second time"));
+  // two circles touching at the joint wind twice too
+  c.segments[1] = Segment::arc({50, 0}, 50.0, 0.0, geometry::two_pi);
+  c.segments[1].end = c.segments[1].start;
+  REQUIRE_THROWS_WITH(plan(c, PlanParams{}), Catch::Contains("goes round a second time"));
 }

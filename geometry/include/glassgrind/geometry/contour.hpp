@@ -12,6 +12,15 @@ namespace glassgrind::geometry {
 /// of the first within this.
 inline constexpr double closure_tolerance_mm = 1e-3;
 
+/// Largest magnitude of a part coordinate (mm): 10 km, room for any work
+/// offset around the largest glass, and doubles still resolve 2e-9 mm there.
+/// The readers refuse coordinates beyond it (a garbage number would otherwise
+/// come out as a 300-digit wheel path).
+inline constexpr double max_coordinate_mm = 1e7;
+/// Largest radius of a part's arc or circle (mm): 1 km, no glass is bigger.
+/// The readers refuse larger ones.
+inline constexpr double max_arc_radius_mm = 1e6;
+
 /// Where each segment came from in its source file (for messages).
 struct SegmentOrigin {
   int line = 0;
@@ -38,8 +47,10 @@ struct Contour {
 
 /// Checks that c is a usable closed contour: not empty, each segment joins the
 /// next within closure_tolerance_mm (the joints are snapped exactly), no
-/// segment shorter than length_tolerance_mm, non-zero area and no
-/// self-intersection. Throws Error naming the gap or the crossing segments.
+/// segment shorter than length_tolerance_mm, no self-intersection, a total
+/// turning of ±2π (it goes round once: a circle given twice is refused where
+/// its second round starts) and non-zero area. Throws Error naming the gap,
+/// the crossing segments or the segment that starts the second round.
 void validate_closed(Contour& c);
 
 /// Polygon vertices of the whole contour (closed; last vertex != first).

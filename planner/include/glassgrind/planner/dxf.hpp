@@ -34,7 +34,19 @@ inline constexpr std::uintmax_t max_dxf_file_bytes = 256u * 1024u * 1024u;
 /// Largest vertex, knot or control-point count of one entity.
 inline constexpr long max_dxf_entity_points = 10'000'000;
 /// Largest magnitude of a coordinate after conversion to mm.
-inline constexpr double max_dxf_coordinate_mm = 1e9;
+inline constexpr double max_dxf_coordinate_mm = geometry::max_coordinate_mm;
+/// Largest ARC/CIRCLE radius, and radius of a bulged polyline segment, after
+/// conversion to mm.
+inline constexpr double max_dxf_radius_mm = geometry::max_arc_radius_mm;
+/// Largest |bulge| (tan of a quarter of the segment's sweep): 1e3 is an arc
+/// 0.23 degrees short of a full circle. Beyond it the arc's centre moves by
+/// |bulge|/4 times the rounding of its vertices, and no CAD system draws such
+/// near-full circles as one bulge.
+inline constexpr double max_dxf_bulge = 1e3;
+/// A bulged polyline segment whose arc leaves its chord by at most this
+/// (mm; the sagitta, |bulge| × chord / 2) is a straight line: what rounding
+/// leaves on a straight edge, not an arc of kilometres.
+inline constexpr double dxf_straight_sagitta_mm = 1e-6;
 /// Default budget of curve points that fitting the SPLINEs and ELLIPSEs of one
 /// drawing may evaluate (a circle of 3 m radius takes about 12 000 at 1 µm):
 /// it bounds the time a huge or wild curve can take.
@@ -75,9 +87,12 @@ struct DxfDrawing {
 };
 
 /// Reads the part contour from the text of an ASCII DXF file; filename is
-/// used in messages. Throws Error ("file:line: ...", with the entity handle
-/// and coordinates where they help) for: an empty, binary, truncated (no EOF)
-/// or damaged file (bad group codes or numbers, counts that do not match);
+/// used in messages; a leading UTF-8 byte order mark is skipped. Throws Error
+/// ("file:line: ...", with the entity handle and coordinates where they help)
+/// for: an empty, binary, truncated (no EOF) or damaged file (bad group codes
+/// or numbers, counts that do not match); a coordinate, radius or bulge beyond
+/// max_dxf_coordinate_mm, max_dxf_radius_mm or max_dxf_bulge (at the line of
+/// its group code);
 /// an unsupported $INSUNITS; no usable entities (on the layer); an entity out
 /// of the XY plane or degenerate (zero radius, bad spline); an open chain
 /// (naming the gap and where it is); branching chains; contour_index out of

@@ -17,7 +17,10 @@ struct Joint {
 };
 
 /// Classifies the joint where `in` ends and `out` starts, for a CCW contour.
-/// Joints turning by at most tangent_tolerance_rad are tangent.
+/// Joints turning by at most tangent_tolerance_rad are tangent, and so are
+/// joints straight within the rounding of the coordinates (a turn of at most
+/// 1e-3 rad that moves the shorter element sideways by at most 1e-5 mm),
+/// whatever the sign of the turn.
 Joint classify_joint(const geometry::Segment& in, const geometry::Segment& out,
                      double tangent_tolerance_rad);
 
