@@ -4,12 +4,15 @@
 #include <glassgrind/app/report.hpp>
 #include <glassgrind/app/runner.hpp>
 
+#include "subprocess.hpp"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <cmath>
 #include <mutex>
 #include <ostream>
@@ -126,32 +129,42 @@ ScenarioCheck check_scenario(const Scenario& sc, bool update, const std::optiona
 
 void update_expectations(const Scenario& sc, const std::vector<double>& measured) {
   std::string text = read_file(sc.file);
-  std::vector<std::string> lines;
-  {
-    std::istringstream in(text);
-    for (std::string l; std::getline(in, l);) lines.push_back(l);
-  }
-  static const std::regex value_re(R"((\bvalue\s*=\s*)([-+0-9.eE]+|nan|inf))");
-  bool changed = false;
+  // byte offset of each line's start
+  std::vector<std::size_t> line_start{0};
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (text[i] == '\n') line_start.push_back(i + 1);
+  // (offset, length, new text) of each number to replace, spliced last to first
+  struct Splice {
+    std::size_t at, length;
+    std::string with;
+  };
+  std::vector<Splice> splices;
   for (std::size_t i = 0; i < sc.expect.size() && i < measured.size(); ++i) {
     const Expectation& e = sc.expect[i];
     if (e.kind != Expectation::Kind::value || !std::isfinite(measured[i])) continue;
-    const int ln = e.where.line - 1;
-    if (ln < 0 || ln >= static_cast<int>(lines.size())) continue;
-    std::string& line = lines[static_cast<std::size_t>(ln)];
-    std::smatch m;
-    if (!std::regex_search(line, m, value_re)) continue;
-    // spliced by hand: "$1" followed by digits would read as a group number
-    const std::string next = m.prefix().str() + m[1].str() + fmt::format("{}", measured[i]) + m.suffix().str();
-    if (next != line) {
-      line = next;
-      changed = true;
+    const int ln = e.value_where.line - 1;
+    if (ln < 0 || ln >= static_cast<int>(line_start.size()) || e.value_where.column < 1) continue;
+    // toml++ columns count code points: walk the line's UTF-8
+    std::size_t at = line_start[static_cast<std::size_t>(ln)];
+    for (int col = 1; col < e.value_where.column && at < text.size() && text[at] != '\n'; ++col) {
+      ++at;
+      while (at < text.size() && (static_cast<unsigned char>(text[at]) & 0xC0) == 0x80) ++at;
     }
+    std::size_t end = at;
+    while (end < text.size() && (std::isalnum(static_cast<unsigned char>(text[end])) || text[end] == '.' ||
+                                 text[end] == '+' || text[end] == '-' || text[end] == '_'))
+      ++end;
+    if (end == at) continue;
+    std::string number = fmt::format("{}", measured[i]);
+    if (number.find_first_of(".en") == std::string::npos) number += ".0";  // stays a TOML float
+    if (text.compare(at, end - at, number) != 0) splices.push_back({at, end - at, number});
   }
-  if (!changed) return;
-  std::string out;
-  for (const auto& l : lines) out += l + "\n";
-  write_file_atomic(sc.file, out);
+  if (splices.empty()) return;
+  std::sort(splices.begin(), splices.end(), [](const Splice& a, const Splice& b) { return a.at > b.at; });
+  for (const Splice& sp : splices) text.replace(sp.at, sp.length, sp.with);
+  Replaceable edit;
+  edit.any_regular_file = true;  // the scenario itself, rewritten in place at the user's request
+  write_file_atomic(sc.file, text, edit);
 }
 
 namespace {
@@ -172,6 +185,9 @@ std::string xml_escape(const std::string& s) {
   return o;
 }
 
+/// Opens every JUnit report written here: a JUnit file may replace only an earlier one.
+constexpr std::string_view junit_marker = "<testsuites name=\"glassgrind check\"";
+
 std::string junit_xml(const std::vector<ScenarioCheck>& checks) {
   int failures = 0;
   double total = 0;
@@ -180,10 +196,10 @@ std::string junit_xml(const std::vector<ScenarioCheck>& checks) {
     total += c.wall_time_s;
   }
   std::string x = fmt::format(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"glassgrind check\" tests=\"{}\" "
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{} tests=\"{}\" "
       "failures=\"{}\" time=\"{:.3f}\">\n  <testsuite name=\"scenarios\" tests=\"{}\" failures=\"{}\" "
       "time=\"{:.3f}\">\n",
-      checks.size(), failures, total, checks.size(), failures, total);
+      junit_marker, checks.size(), failures, total, checks.size(), failures, total);
   for (const auto& c : checks) {
     x += fmt::format("    <testcase classname=\"scenarios\" name=\"{}\" time=\"{:.3f}\"", xml_escape(c.name),
                      c.wall_time_s);
@@ -203,6 +219,95 @@ std::string junit_xml(const std::vector<ScenarioCheck>& checks) {
 
 }  // namespace
 
+namespace {
+
+nlohmann::json to_json(const ScenarioCheck& c) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : c.rows)
+    rows.push_back({{"metric", r.metric}, {"expected", r.expected}, {"actual", r.actual}, {"pass", r.pass}});
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const auto& f : c.inputs) inputs.push_back(f.string());
+  return {{"name", c.name}, {"file", c.file.string()}, {"rows", rows},     {"error", c.error},
+          {"skipped", c.skipped}, {"inputs", inputs}, {"wall_time_s", c.wall_time_s}};
+}
+
+ScenarioCheck from_json(const nlohmann::json& j) {
+  ScenarioCheck c;
+  c.name = j.at("name").get<std::string>();
+  c.file = j.at("file").get<std::string>();
+  for (const auto& r : j.at("rows"))
+    c.rows.push_back({r.at("metric").get<std::string>(), r.at("expected").get<std::string>(),
+                      r.at("actual").get<std::string>(), r.at("pass").get<bool>()});
+  c.error = j.at("error").get<std::string>();
+  c.skipped = j.at("skipped").get<bool>();
+  for (const auto& f : j.at("inputs")) c.inputs.emplace_back(f.get<std::string>());
+  c.wall_time_s = j.at("wall_time_s").get<double>();
+  return c;
+}
+
+/// The last lines of a child's stderr, for the table.
+std::string tail_lines(const std::string& text, std::size_t lines) {
+  std::size_t pos = text.size();
+  while (pos > 0 && text[pos - 1] == '\n') --pos;
+  for (std::size_t n = 0; pos > 0 && n < lines; --pos)
+    if (text[pos - 1] == '\n' && ++n == lines) break;
+  return text.substr(pos);
+}
+
+/// check_file in a child process: `glassgrind __check-one FILE ...`.
+ScenarioCheck check_file_isolated(const fs::path& file, const CheckOptions& o) {
+  std::vector<std::string> argv{o.executable, std::string(check_one_command), file.string()};
+  if (o.update) argv.emplace_back("--update");
+  if (!o.filter.empty()) argv.insert(argv.end(), {"--filter", o.filter});
+  if (o.report_root) argv.insert(argv.end(), {"--reports", o.report_root->string()});
+  const auto t0 = std::chrono::steady_clock::now();
+  const ChildOutcome child = run_child(argv, o.timeout_s);
+  if (child.exit_code == 0 && !child.timed_out) {
+    try {
+      return from_json(nlohmann::json::parse(child.out));
+    } catch (const std::exception&) {
+      // falls through: an unreadable result is a failure of the run
+    }
+  }
+  ScenarioCheck c;
+  c.name = default_scenario_name(file);
+  c.file = file;
+  c.error = fmt::format("the scenario's run failed ({})", child.describe(o.timeout_s));
+  if (const std::string t = tail_lines(child.err, 3); !t.empty()) c.error += ": " + t;
+  c.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return c;
+}
+
+}  // namespace
+
+ScenarioCheck check_file(const fs::path& file, const CheckOptions& o) {
+  ScenarioCheck c;
+  c.file = file;
+  c.inputs = {file};
+  Scenario s;
+  try {
+    s = load_scenario(file);
+  } catch (const Error& e) {
+    c.name = default_scenario_name(file);
+    c.error = e.what();
+    return c;
+  }
+  if (!o.filter.empty() && !std::regex_search(s.name, std::regex(o.filter))) {
+    c.name = s.name;
+    c.skipped = true;
+    return c;
+  }
+  std::optional<fs::path> dir;
+  if (o.report_root) dir = *o.report_root / report_folder_name(s.name);
+  c = check_scenario(s, o.update, dir);
+  c.inputs = scenario_inputs(s);
+  return c;
+}
+
+std::string check_file_json(const fs::path& file, const CheckOptions& options) {
+  return to_json(check_file(file, options)).dump() + "\n";
+}
+
 int run_check(const CheckOptions& o, std::ostream& out) {
   o.validate();
   std::vector<fs::path> files;
@@ -210,42 +315,39 @@ int run_check(const CheckOptions& o, std::ostream& out) {
     auto f = find_scenarios(p);
     files.insert(files.end(), f.begin(), f.end());
   }
-  // load all first: a broken scenario file is a miss with its own message
-  std::vector<Scenario> scenarios;
-  std::vector<ScenarioCheck> load_errors;
-  const std::regex re(o.filter);
-  for (const auto& f : files) {
-    try {
-      Scenario s = load_scenario(f);
-      if (!o.filter.empty() && !std::regex_search(s.name, re)) continue;
-      scenarios.push_back(std::move(s));
-    } catch (const Error& e) {
-      ScenarioCheck c;
-      c.name = f.parent_path().filename().string();
-      c.file = f;
-      c.error = e.what();
-      load_errors.push_back(std::move(c));
-    }
-  }
-  std::vector<Scenario> mine;
-  for (std::size_t i = 0; i < scenarios.size(); ++i)
+  // no output may hold, or be, a scenario file
+  if (o.report_root) refuse_to_overwrite(*o.report_root, files);
+  if (o.junit) refuse_to_overwrite(*o.junit, files);
+  std::vector<fs::path> mine;
+  for (std::size_t i = 0; i < files.size(); ++i)
     if (static_cast<int>(i % static_cast<std::size_t>(o.shard_count)) == o.shard_index - 1)
-      mine.push_back(scenarios[i]);
+      mine.push_back(files[i]);
 
-  std::vector<ScenarioCheck> checks(mine.size());
+  std::vector<ScenarioCheck> all(mine.size());
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    for (std::size_t i = next++; i < mine.size(); i = next++) {
-      std::optional<fs::path> dir;
-      if (o.report_root) dir = *o.report_root / mine[i].name;
-      checks[i] = check_scenario(mine[i], o.update, dir);
-    }
+    for (std::size_t i = next++; i < mine.size(); i = next++)
+      all[i] = o.executable.empty() ? check_file(mine[i], o) : check_file_isolated(mine[i], o);
   };
   std::vector<std::thread> pool;
   const int jobs = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, mine.size())));
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  checks.insert(checks.begin(), load_errors.begin(), load_errors.end());
+  std::vector<ScenarioCheck> checks;
+  std::vector<fs::path> inputs;
+  for (auto& c : all) {
+    inputs.insert(inputs.end(), c.inputs.begin(), c.inputs.end());
+    if (!c.skipped) checks.push_back(std::move(c));
+  }
+  if (o.report_root) {  // two scenarios of one name would share a report folder
+    std::map<std::string, int> seen;
+    for (const auto& c : checks) ++seen[report_folder_name(c.name)];
+    for (auto& c : checks)
+      if (const std::string f = report_folder_name(c.name); seen[f] > 1 && c.error.empty())
+        c.error = fmt::format("{} scenarios write their report to the folder '{}': give each its own name",
+                              seen[f], f);
+  }
+  if (o.junit) refuse_to_overwrite(*o.junit, inputs);  // part programs too
 
   int missed = 0, rows = 0;
   out << fmt::format("{:<26} {:<44} {:<28} {:<24} {}\n", "scenario", "metric", "expected", "actual", "result");
@@ -267,7 +369,7 @@ int run_check(const CheckOptions& o, std::ostream& out) {
   out << fmt::format("\n{} scenarios, {} expectations checked\ncheck: {} passed, {} failed\n", checks.size(), rows,
                      passed, missed);
   if (o.update) out << "expectations rewritten from the results: review the diff (git diff scenarios/)\n";
-  if (o.junit) write_file_atomic(*o.junit, junit_xml(checks));
+  if (o.junit) write_file_atomic(*o.junit, junit_xml(checks), {junit_marker, "JUnit report of glassgrind check"});
   return missed;
 }
 

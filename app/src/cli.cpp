@@ -69,6 +69,14 @@ struct ProcessOptions {
 
 bool is_scenario(const fs::path& p) { return p.extension() == ".toml"; }
 
+/// This program's own file, to run check's scenarios in child processes.
+std::string self_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error(fmt::format("cannot find the glassgrind binary (/proc/self/exe): {}", ec.message()));
+  return p.string();
+}
+
 void print_corner_table(const planner::ToolPath& path, std::ostream& out) {
   out << fmt::format("{:>3} {:<8} {:<9} {:<8} {:>7} {:>8} {:>8} {:>8} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8}  {}\n", "#",
                      "type", "kind", "strategy", "phi deg", "d mm", "th1 deg", "th2 deg", "R mm", "r mm",
@@ -165,7 +173,23 @@ int run_cli(int argc, char** argv) {
   check_cmd->add_option("--shard", shard, "run part i of n of the suite, e.g. 2/4 (for batch jobs)")->capture_default_str();
   check_cmd->add_option("--filter", co.filter, "only scenarios whose name matches this regular expression");
   check_cmd->add_option("--junit", junit, "write a JUnit XML report to this file");
-  check_cmd->add_option("--reports", report_root, "write each scenario's report folder below this folder");
+  check_cmd->add_option("--reports", report_root,
+                         "write each scenario's report folder below this folder (a folder per scenario name; "
+                         "only empty folders and earlier reports are replaced)");
+  check_cmd->add_option("--timeout", co.timeout_s, "seconds a scenario may run before it counts as failed (0: no limit)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+
+  // one scenario in its own process, for check (hidden: an internal interface)
+  CLI::App* one_cmd = app.add_subcommand(std::string(check_one_command), "");
+  one_cmd->group("");
+  std::string one_file;
+  CheckOptions one_opts;
+  std::string one_reports;
+  one_cmd->add_option("file", one_file)->required();
+  one_cmd->add_flag("--update", one_opts.update);
+  one_cmd->add_option("--filter", one_opts.filter);
+  one_cmd->add_option("--reports", one_reports);
 
   try {
     app.parse(argc, argv);
@@ -174,13 +198,18 @@ int run_cli(int argc, char** argv) {
   }
 
   if (*plan_cmd) {
+    if (plan_cmd->get_option("--output")->count() > 0 && plan_output.empty())
+      throw Error("-o needs a file name: an empty one was given");
     const fs::path in(plan_input);
     planner::PlanParams params;
     Part part;
+    std::vector<fs::path> inputs{in};  // every file the run reads: no output may replace one
     if (is_scenario(in)) {
       const Scenario sc = load_scenario(in);
       params = sc.params;
       plan_opts.apply(params, false);
+      inputs.push_back(sc.part_program);
+      if (sc.blank_program) inputs.push_back(*sc.blank_program);
       part = read_part(sc.part_program, sc.dxf_layer, sc.dxf_contour_index);
     } else {
       plan_opts.apply(params, true);
@@ -190,12 +219,12 @@ int run_cli(int argc, char** argv) {
     const planner::ToolPath path = planner::plan(part.contour, params);
     print_corner_table(path, std::cout);
     if (!plan_output.empty()) {
-      refuse_to_overwrite(plan_output, {in});
+      refuse_to_overwrite(plan_output, inputs);
       planner::WriteOptions wo;
       wo.decimals = decimals;
       wo.source = in.filename().string();
       wo.validate();
-      write_file_atomic(plan_output, planner::write_gcode(path, wo));
+      write_file_atomic(plan_output, planner::write_gcode(path, wo), planner::wheel_program_replaceable);
       std::cout << "wrote " << plan_output << "\n";
     }
     return 0;
@@ -230,6 +259,9 @@ int run_cli(int argc, char** argv) {
   }
   if (*sim_cmd) {
     Scenario sc = load_scenario(sim_input);
+    // refuse a bad output folder now, not after minutes of simulation
+    refuse_to_overwrite(sim_output, scenario_inputs(sc));
+    check_replaceable_folder(sim_output, report_folder_kind());
     if (sim_engine == "reference") sc.engine = removal::EngineKind::reference;
     if (sim_engine == "fast") sc.engine = removal::EngineKind::fast;
     ScenarioResult result;
@@ -259,7 +291,13 @@ int run_cli(int argc, char** argv) {
     std::cout << "pages written to " << out.string() << "\n";
     return 0;
   }
+  if (*one_cmd) {
+    if (!one_reports.empty()) one_opts.report_root = one_reports;
+    std::cout << check_file_json(one_file, one_opts) << std::flush;
+    return 0;
+  }
   if (*check_cmd) {
+    co.executable = self_executable();
     for (const auto& p : check_paths) co.paths.emplace_back(p);
     const auto slash = shard.find('/');
     try {

@@ -65,8 +65,19 @@ class Table {
       out = *v;
     }
   }
-  void positive(std::string_view key, double& out) const {
-    read(key, out, [](double v) { return v > 0.0; }, "must be > 0");
+  /// A number > 0 and at most max.
+  void positive(std::string_view key, double& out, double max) const {
+    read(key, out, [max](double v) { return v > 0.0 && v <= max; }, fmt::format("must be > 0 and at most {:g}", max));
+  }
+
+  /// A string naming a file beside the scenario: not empty, no NUL.
+  std::optional<std::string> file_name(std::string_view key) const {
+    auto v = string(key);
+    if (v && (v->empty() || v->find('\0') != std::string::npos))
+      throw Error(fmt::format("{} must name a file (an empty name or one holding a NUL character was given)",
+                              name(key)),
+                  where(key));
+    return v;
   }
 
   std::optional<std::string> string(std::string_view key) const {
@@ -111,6 +122,18 @@ class Table {
   std::set<std::string> allowed_;
 };
 
+/// The largest scenario file read (bytes): a scenario is a page of keys.
+constexpr std::uintmax_t max_scenario_bytes = 1u << 20;
+/// Parts of one dotted key, and depth of nested arrays and inline tables, that
+/// a scenario may have (toml++ recurses over both; real scenarios use 3 and 2).
+constexpr int max_toml_key_parts = 32;
+constexpr int max_toml_nesting = 32;
+/// The longest scenario name (bytes; its report folder is named after it).
+constexpr std::size_t max_scenario_name_bytes = 200;
+/// The largest DXF contour index (a drawing with more closed contours is not
+/// a glass part).
+constexpr double max_dxf_contour_index = 1e6;
+
 /// toml++ 3.3 (Debian 12) reaches __builtin_unreachable, i.e. undefined
 /// behaviour, on the code points U+00A1-U+0499, U+2D0E-U+3107 (but U+3000)
 /// and U+FB06-U+FEFE (so on °, φ, ä, ...) wherever it asks whether a character
@@ -122,7 +145,12 @@ class Table {
 /// = [ , { . or first on its line), no non-ASCII may follow a backslash, and
 /// in a """ string none may follow a backslash and whitespace. Such text is
 /// not TOML anyway, except the last case (valid, but refused with a reason).
-void refuse_toml_unicode_trap(std::string_view text, const std::string& file) {
+///
+/// It also bounds what toml++ recurses over: a dotted key of 40,000 parts
+/// overflows its stack (parser::update_region_ends), so a key may have at
+/// most max_toml_key_parts parts and arrays and inline tables may nest at
+/// most max_toml_nesting deep.
+void refuse_toml_traps(std::string_view text, const std::string& file) {
   enum class State { normal, comment, basic, literal, ml_basic, ml_literal };
   State state = State::normal;
   int line = 1, column = 1;
@@ -146,6 +174,9 @@ void refuse_toml_unicode_trap(std::string_view text, const std::string& file) {
     return n;
   };
   auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  int key_parts = 1;    // parts of the key being read (dots seen since it began)
+  bool in_key = true;   // before the '=' of a key/value pair, or in a [table] header
+  int nesting = 0;      // open [ and { outside strings
   while (i < text.size()) {
     const char ch = text[i];
     const auto c = static_cast<unsigned char>(ch);
@@ -153,6 +184,21 @@ void refuse_toml_unicode_trap(std::string_view text, const std::string& file) {
       case State::normal: {
         if (c >= 0x80)
           throw Error("non-ASCII character outside a string or comment", {file, line, column});
+        if (ch == '\n' || ch == ',' || ch == '{') {
+          in_key = ch != ',' || nesting > 0;
+          key_parts = 1;
+        } else if (ch == '=') {
+          in_key = false;
+        } else if (ch == '.' && in_key && ++key_parts > max_toml_key_parts) {
+          throw Error(fmt::format("a key of more than {} dotted parts", max_toml_key_parts), {file, line, column});
+        }
+        if (ch == '[' || ch == '{') {
+          if (++nesting > max_toml_nesting)
+            throw Error(fmt::format("arrays and tables nested more than {} deep", max_toml_nesting),
+                        {file, line, column});
+        } else if ((ch == ']' || ch == '}') && nesting > 0) {
+          --nesting;
+        }
         if (ch == '#') {
           state = State::comment;
           advance(1);
@@ -255,6 +301,7 @@ Expectation parse_expectation(const std::string& metric, const toml::node& node,
   Expectation e;
   e.metric = metric;
   e.where = loc(file, node.source());
+  e.value_where = e.where;
   if (auto v = node.value<double>()) {  // a bare number: exact to 1e-9 relative
     e.value = *v;
     e.rel_tolerance = 1e-9;
@@ -273,6 +320,7 @@ Expectation parse_expectation(const std::string& metric, const toml::node& node,
   if (value) {
     e.kind = Expectation::Kind::value;
     e.value = *value;
+    e.value_where = tab.where("value");
     if (auto a = tab.number("abs")) e.abs_tolerance = *a;
     if (auto r = tab.number("rel")) e.rel_tolerance = *r;
     if (e.abs_tolerance < 0 || e.rel_tolerance < 0)
@@ -290,10 +338,32 @@ Expectation parse_expectation(const std::string& metric, const toml::node& node,
 
 }  // namespace
 
+std::string default_scenario_name(const fs::path& file) {
+  std::error_code ec;
+  const std::string n = fs::absolute(file, ec).parent_path().filename().string();
+  return n.empty() ? std::string("scenario") : n;
+}
+
+std::string report_folder_name(std::string_view name) {
+  std::string n;
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    // no separators, no control characters; UTF-8 is kept
+    n += (c == '/' || c == '\\' || u < 0x20 || u == 0x7f) ? '_' : c;
+  }
+  if (!n.empty() && n[0] == '.') n[0] = '_';  // neither ".", "..", nor hidden
+  if (n.size() > max_scenario_name_bytes) {
+    std::size_t cut = max_scenario_name_bytes;
+    while (cut > 0 && (static_cast<unsigned char>(n[cut]) & 0xC0) == 0x80) --cut;
+    n.resize(cut);
+  }
+  return n.empty() ? std::string("scenario") : n;
+}
+
 Scenario load_scenario(const fs::path& file) {
   toml::table root;
-  const std::string text = read_file(file);
-  refuse_toml_unicode_trap(text, file.string());
+  const std::string text = read_file(file, max_scenario_bytes);
+  refuse_toml_traps(text, file.string());
   try {
     root = toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
@@ -306,7 +376,14 @@ Scenario load_scenario(const fs::path& file) {
   top.allow({"name", "description", "part", "wheel", "process", "machine", "planner", "simulation",
              "expect", "order"});
   top.check_keys();
-  s.name = top.string("name").value_or(dir.filename().string());
+  if (auto name = top.string("name")) {
+    if (name->empty() || name->find('\0') != std::string::npos || name->size() > max_scenario_name_bytes)
+      throw Error(fmt::format("name must be 1 to {} bytes long, without NUL characters", max_scenario_name_bytes),
+                  top.where("name"));
+    s.name = *name;
+  } else {
+    s.name = default_scenario_name(file);
+  }
   s.description = top.string("description").value_or("");
 
   // [part]
@@ -314,14 +391,15 @@ Scenario load_scenario(const fs::path& file) {
     Table t(require_section(root, "part", file), "part.", file);
     t.allow({"program", "blank", "dxf_layer", "dxf_contour"});
     t.check_keys();
-    const auto program = t.string("program");
+    const auto program = t.file_name("program");
     if (!program) throw Error("part.program is missing: name the part's .ngc or .dxf file", t.where("program"));
     s.part_program = dir / *program;
-    if (auto b = t.string("blank")) s.blank_program = dir / *b;
+    if (auto b = t.file_name("blank")) s.blank_program = dir / *b;
     s.dxf_layer = t.string("dxf_layer").value_or("");
     double idx = -1;
-    t.read("dxf_contour", idx, [](double v) { return v >= -1 && v == std::floor(v); },
-           "must be a whole number >= 0 (or -1 for the outer contour)");
+    t.read("dxf_contour", idx,
+           [](double v) { return v >= -1 && v <= max_dxf_contour_index && v == std::floor(v); },
+           fmt::format("must be a whole number from 0 to {:g} (or -1 for the outer contour)", max_dxf_contour_index));
     s.dxf_contour_index = static_cast<int>(idx);
   }
   planner::PlanParams& p = s.params;
@@ -329,14 +407,14 @@ Scenario load_scenario(const fs::path& file) {
     Table t(require_section(root, "wheel", file), "wheel.", file);
     t.allow({"radius_mm"});
     t.check_keys();
-    t.positive("radius_mm", p.wheel.radius_mm);
+    t.positive("radius_mm", p.wheel.radius_mm, planner::max_param_length_mm);
   }
   {
     Table t(require_section(root, "process", file), "process.", file);
     t.allow({"depth_mm", "glass_thickness_mm"});
     t.check_keys();
-    t.positive("depth_mm", p.process.depth_mm);
-    t.positive("glass_thickness_mm", p.process.glass_thickness_mm);
+    t.positive("depth_mm", p.process.depth_mm, planner::max_param_length_mm);
+    t.positive("glass_thickness_mm", p.process.glass_thickness_mm, planner::max_param_length_mm);
     if (p.process.depth_mm >= p.wheel.radius_mm)
       throw Error(fmt::format("process.depth_mm = {} must be smaller than wheel.radius_mm = {}",
                               p.process.depth_mm, p.wheel.radius_mm),
@@ -347,12 +425,13 @@ Scenario load_scenario(const fs::path& file) {
     t.allow({"v_max_mm_per_min", "accel_x_mm_per_s2", "accel_y_mm_per_s2", "jerk_limit_mm_per_s3", "period_s"});
     t.check_keys();
     double vmax = geometry::mm_per_s_to_mm_per_min(p.machine.v_max_mm_per_s);
-    t.positive("v_max_mm_per_min", vmax);
+    t.positive("v_max_mm_per_min", vmax, geometry::mm_per_s_to_mm_per_min(planner::max_param_speed_mm_per_s));
     p.machine.v_max_mm_per_s = geometry::mm_per_min_to_mm_per_s(vmax);
-    t.positive("accel_x_mm_per_s2", p.machine.accel_x_mm_per_s2);
-    t.positive("accel_y_mm_per_s2", p.machine.accel_y_mm_per_s2);
-    t.read("jerk_limit_mm_per_s3", p.machine.jerk_limit_mm_per_s3, [](double v) { return v >= 0; },
-           "must be >= 0 (0 = no limit)");
+    t.positive("accel_x_mm_per_s2", p.machine.accel_x_mm_per_s2, planner::max_param_accel_mm_per_s2);
+    t.positive("accel_y_mm_per_s2", p.machine.accel_y_mm_per_s2, planner::max_param_accel_mm_per_s2);
+    t.read("jerk_limit_mm_per_s3", p.machine.jerk_limit_mm_per_s3,
+           [](double v) { return v >= 0 && v <= planner::max_param_jerk_mm_per_s3; },
+           fmt::format("must be >= 0 (0 = no limit) and at most {:g}", planner::max_param_jerk_mm_per_s3));
     t.read("period_s", p.machine.period_s, [](double v) { return v > 0 && v <= 0.1; },
            "must be > 0 and at most 0.1 s");
   }
@@ -383,8 +462,9 @@ Scenario load_scenario(const fs::path& file) {
         }
       }
       if (auto m = t.string("accel_model")) p.planner.accel_model = planner::parse_accel_model(*m, t.where("accel_model"));
-      t.positive("aux_line_mm", p.planner.aux_line_mm);
-      t.read("lead_in_mm", p.planner.lead_in_mm, [](double v) { return v >= 0; }, "must be >= 0");
+      t.positive("aux_line_mm", p.planner.aux_line_mm, planner::max_param_length_mm);
+      t.read("lead_in_mm", p.planner.lead_in_mm, [](double v) { return v >= 0 && v <= planner::max_param_length_mm; },
+             fmt::format("must be >= 0 and at most {:g}", planner::max_param_length_mm));
       double tangent_deg = geometry::rad_to_deg(p.planner.tangent_tolerance_rad);
       t.read("tangent_tolerance_deg", tangent_deg, [](double v) { return v >= 0 && v < 5; },
              "must lie in [0, 5) degrees");
@@ -413,7 +493,9 @@ Scenario load_scenario(const fs::path& file) {
     for (const auto& [key, node] : *t) {
       if (key.str() == "error") {
         const auto text = node.value<std::string>();
-        if (!text) throw Error("expect.error must be a string: the error text expected", loc(file, node.source()));
+        if (!text || text->empty())
+          throw Error("expect.error must be a non-empty string: (part of) the error text expected",
+                      loc(file, node.source()));
         s.expect_error = *text;
         continue;
       }
@@ -458,17 +540,28 @@ Scenario load_scenario(const fs::path& file) {
 }
 
 std::vector<fs::path> find_scenarios(const fs::path& path) {
+  // every filesystem call takes an error_code: a link loop, a dangling link or
+  // an unreadable folder is passed over, never thrown as a filesystem_error
   std::error_code ec;
+  if (path.empty() || path.native().find('\0') != std::string::npos)
+    throw Error("a scenario file or folder needs a name (an empty one, or one with a NUL, was given)");
   if (fs::is_regular_file(path, ec)) return {path};
   if (!fs::is_directory(path, ec))
     throw Error(fmt::format("no such scenario file or folder: {}", path.string()));
   std::vector<fs::path> out;
-  if (fs::exists(path / "scenario.toml")) out.push_back(path / "scenario.toml");
-  for (const auto& entry : fs::directory_iterator(path)) {
-    if (!entry.is_directory()) continue;
-    const fs::path f = entry.path() / "scenario.toml";
-    if (fs::exists(f)) out.push_back(f);
+  auto add = [&](const fs::path& dir) {
+    std::error_code e;
+    const fs::path f = dir / "scenario.toml";
+    // anything there (a FIFO, a dangling link) is listed: loading it says what is wrong
+    if (fs::exists(fs::symlink_status(f, e))) out.push_back(f);
+  };
+  add(path);
+  fs::directory_iterator it(path, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    std::error_code e;
+    if (it->is_directory(e)) add(it->path());
   }
+  if (ec) throw Error(fmt::format("cannot list {}: {}", path.string(), ec.message()));
   std::sort(out.begin(), out.end());
   if (out.empty()) throw Error(fmt::format("no scenario.toml found in {}", path.string()));
   return out;

@@ -138,7 +138,7 @@ std::string write_gcode(const ToolPath& path, const WriteOptions& options) {
   const std::string source = !options.source.empty() ? options.source
                              : !path.part.source.empty() ? path.part.source
                                                          : std::string("(unnamed)");
-  comment(out, "glassgrind wheel-centre program: the path of the wheel centre, compensated");
+  comment(out, fmt::format("{}: the path of the wheel centre, compensated", wheel_program_marker));
   comment(out, fmt::format("source: {}", source));
   comment(out, fmt::format("wheel radius R_T = {} mm; grinding depth d_c = {} mm; glass thickness "
                            "{} mm",

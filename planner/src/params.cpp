@@ -12,6 +12,10 @@ void require(bool ok, std::string_view key, double value, std::string_view what)
   if (!ok) throw Error(fmt::format("{} = {} is out of range: {}", key, value, what));
 }
 bool positive(double v) { return v > 0.0 && std::isfinite(v); }
+/// > 0 and at most max
+void bounded(double v, double max, std::string_view key) {
+  require(positive(v) && v <= max, key, v, fmt::format("must be > 0 and at most {:g}", max));
+}
 }  // namespace
 
 std::string_view to_string(Strategy s) {
@@ -39,32 +43,32 @@ AccelModel parse_accel_model(std::string_view t, SourceLocation where) {
 }
 
 void Wheel::validate() const {
-  require(positive(radius_mm), "wheel.radius_mm", radius_mm, "must be > 0");
+  bounded(radius_mm, max_param_length_mm, "wheel.radius_mm");
 }
 
 void Process::validate() const {
-  require(positive(depth_mm), "process.depth_mm", depth_mm, "must be > 0");
-  require(positive(glass_thickness_mm), "process.glass_thickness_mm", glass_thickness_mm,
-          "must be > 0");
+  bounded(depth_mm, max_param_length_mm, "process.depth_mm");
+  bounded(glass_thickness_mm, max_param_length_mm, "process.glass_thickness_mm");
 }
 
 void Machine::validate() const {
-  require(positive(v_max_mm_per_s), "machine.v_max", v_max_mm_per_s, "must be > 0");
-  require(positive(accel_x_mm_per_s2), "machine.accel_x_mm_per_s2", accel_x_mm_per_s2, "must be > 0");
-  require(positive(accel_y_mm_per_s2), "machine.accel_y_mm_per_s2", accel_y_mm_per_s2, "must be > 0");
-  require(jerk_limit_mm_per_s3 >= 0.0 && std::isfinite(jerk_limit_mm_per_s3),
+  bounded(v_max_mm_per_s, max_param_speed_mm_per_s, "machine.v_max_mm_per_s");
+  bounded(accel_x_mm_per_s2, max_param_accel_mm_per_s2, "machine.accel_x_mm_per_s2");
+  bounded(accel_y_mm_per_s2, max_param_accel_mm_per_s2, "machine.accel_y_mm_per_s2");
+  require(jerk_limit_mm_per_s3 >= 0.0 && jerk_limit_mm_per_s3 <= max_param_jerk_mm_per_s3,
           "machine.jerk_limit_mm_per_s3", jerk_limit_mm_per_s3, "must be >= 0 (0 = no limit)");
   require(positive(period_s) && period_s <= 0.1, "machine.period_s", period_s,
           "must be > 0 and at most 0.1 s");
 }
 
 void PlannerOptions::validate() const {
-  require(positive(aux_line_mm), "planner.aux_line_mm", aux_line_mm, "must be > 0");
+  bounded(aux_line_mm, max_param_length_mm, "planner.aux_line_mm");
   require(tangent_tolerance_rad >= 0.0 && tangent_tolerance_rad < 0.1, "planner.tangent_tolerance_rad",
           tangent_tolerance_rad, "must lie in [0, 0.1)");
   require(pivot_min_turn_rad >= 0.0 && pivot_min_turn_rad < 1.0, "planner.pivot_min_turn_rad",
           pivot_min_turn_rad, "must lie in [0, 1)");
-  require(lead_in_mm >= 0.0 && std::isfinite(lead_in_mm), "planner.lead_in_mm", lead_in_mm, "must be >= 0");
+  require(lead_in_mm >= 0.0 && lead_in_mm <= max_param_length_mm, "planner.lead_in_mm", lead_in_mm,
+          fmt::format("must be >= 0 and at most {:g}", max_param_length_mm));
   require(fallback_theta1_fraction > 0.0 && fallback_theta1_fraction < 1.0,
           "planner.fallback_theta1_fraction", fallback_theta1_fraction, "must lie in (0, 1)");
 }

@@ -2,6 +2,7 @@
 #include "canvas.hpp"
 
 #include <glassgrind/geometry/error.hpp>
+#include <glassgrind/geometry/file.hpp>
 #include <glassgrind/render/image.hpp>
 
 #include <opencv2/imgcodecs.hpp>
@@ -74,30 +75,10 @@ std::vector<std::uint8_t> encode_png(const Image& image) {
 
 void write_png(const Image& image, const std::filesystem::path& file) {
   const std::vector<std::uint8_t> bytes = encode_png(image);
-  std::filesystem::path tmp = file;
-  std::string tmp_name(".");  // built piecewise: GCC 12 warns falsely on chained +
-  tmp_name += file.filename().string();
-  tmp_name += ".tmp";
-  tmp_name += std::to_string(::getpid());
-  tmp.replace_filename(tmp_name);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write " + tmp.string());
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Error("cannot write " + tmp.string());
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw Error("cannot rename " + tmp.string() + " to " + file.string() + ": " + ec.message());
-  }
+  // the caller owns the folder (a report folder, or one of pages): its pages are replaced
+  Replaceable page;
+  page.any_regular_file = true;
+  write_file_atomic(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), page);
 }
 
 Image read_png(const std::filesystem::path& file) {

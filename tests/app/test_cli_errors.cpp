@@ -7,6 +7,8 @@
 // input is accepted; inputs are never changed.
 #include <glassgrind/app/scenario.hpp>
 
+#include "cli_harness.hpp"
+
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 
@@ -28,100 +30,12 @@
 using namespace glassgrind;
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
+using namespace glassgrind::test;
 
 namespace {
 
-/// Longest a single run may take (s) before it counts as a hang.
-constexpr double run_timeout_s = 60.0;
 /// A file whose content is this is created as a folder instead.
 const std::string folder = "\x01<folder>";
-
-fs::path binary_path() {
-#ifdef GLASSGRIND_BINARY
-  return GLASSGRIND_BINARY;
-#else
-  // tests/CMakeLists.txt should define GLASSGRIND_BINARY; without it, the
-  // build tree layout: <build>/tests/test_app and <build>/app/glassgrind
-  std::error_code ec;
-  return fs::read_symlink("/proc/self/exe", ec).parent_path().parent_path() / "app" / "glassgrind";
-#endif
-}
-
-/// A scratch folder for one test case, removed at the end.
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    static int counter = 0;
-    dir = fs::temp_directory_path() /
-          fmt::format("glassgrind-cli-{}-{}", static_cast<long>(::getpid()), counter++);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct Outcome {
-  bool timed_out = false;
-  int signal = 0;      ///< the signal that ended it, 0 if it exited
-  int exit_code = -1;  ///< its exit status, -1 if a signal ended it
-  double seconds = 0.0;
-  std::string out, err;
-};
-
-/// Runs the binary with args in cwd; stdout and stderr go to files in capture.
-Outcome run_binary(const fs::path& cwd, const std::vector<std::string>& args, const fs::path& capture) {
-  std::vector<std::string> words{binary_path().string()};
-  words.insert(words.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  const std::string out_file = (capture / "stdout").string(), err_file = (capture / "stderr").string();
-  const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (::chdir(cwd.c_str()) != 0) ::_exit(126);
-    const int o = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int i = ::open("/dev/null", O_RDONLY);
-    if (o < 0 || e < 0 || i < 0) ::_exit(126);
-    ::dup2(i, 0);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  Outcome r;
-  REQUIRE(pid > 0);
-  int status = 0;
-  for (;;) {
-    const pid_t w = ::waitpid(pid, &status, WNOHANG);
-    if (w == pid) break;
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (t > run_timeout_s) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      r.timed_out = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-  r.out = slurp(out_file);
-  r.err = slurp(err_file);
-  return r;
-}
 
 /// One row of the table.
 struct Case {

@@ -100,7 +100,8 @@ TEST_CASE("a killed simulate run leaves the previous report intact", "[app][e2e]
   const fs::path scenario = small_scenario(t.dir, "reference");  // slow enough to be killed midway
   const fs::path out = t.dir / "report";
   fs::create_directories(out);
-  std::ofstream(out / "report.json") << "previous";
+  const std::string previous = R"({"schema": "glassgrind-report", "run": "previous"})";
+  std::ofstream(out / "report.json") << previous;
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
@@ -113,7 +114,7 @@ TEST_CASE("a killed simulate run leaves the previous report intact", "[app][e2e]
   int status = 0;
   ::waitpid(pid, &status, 0);
   REQUIRE(WIFSIGNALED(status));  // it was still running: the kill interrupted it
-  CHECK(read_file(out / "report.json") == "previous");
+  CHECK(read_file(out / "report.json") == previous);
   int entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++entries;
   CHECK(entries == 1);

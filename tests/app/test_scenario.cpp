@@ -2,6 +2,7 @@
 #include <glassgrind/app/check.hpp>
 #include <glassgrind/app/files.hpp>
 #include <glassgrind/app/report.hpp>
+#include <glassgrind/app/runner.hpp>
 #include <glassgrind/app/scenario.hpp>
 
 #include <catch2/catch.hpp>
@@ -164,19 +165,21 @@ TEST_CASE("a staged report folder replaces the old one only on commit", "[app][f
   Scratch s;
   const fs::path out = s.dir / "report";
   fs::create_directories(out);
-  std::ofstream(out / "report.json") << "old";
+  const std::string old_report = R"({"schema": "glassgrind-report", "run": "old"})";
+  const std::string new_report = R"({"schema": "glassgrind-report", "run": "new"})";
+  std::ofstream(out / "report.json") << old_report;
   {
-    StagedDir staged(out);
-    std::ofstream(staged.path() / "report.json") << "new";
+    StagedDir staged(out, report_folder_kind());
+    std::ofstream(staged.path() / "report.json") << new_report;
     // destroyed without commit: an interrupted run
   }
-  CHECK(read_file(out / "report.json") == "old");
+  CHECK(read_file(out / "report.json") == old_report);
   {
-    StagedDir staged(out);
-    std::ofstream(staged.path() / "report.json") << "new";
+    StagedDir staged(out, report_folder_kind());
+    std::ofstream(staged.path() / "report.json") << new_report;
     staged.commit();
   }
-  CHECK(read_file(out / "report.json") == "new");
+  CHECK(read_file(out / "report.json") == new_report);
   int entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(s.dir)) ++entries;
   CHECK(entries == 1);  // the previous report is gone, no staging folder left

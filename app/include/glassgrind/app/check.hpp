@@ -26,6 +26,8 @@ struct ScenarioCheck {
   std::vector<CheckRow> rows;
   std::string error;      ///< set when the scenario failed to run (and was not expected to)
   double wall_time_s = 0.0;
+  bool skipped = false;   ///< its name does not match the filter
+  std::vector<std::filesystem::path> inputs;  ///< the files its run read
   bool pass() const;
 };
 
@@ -38,6 +40,11 @@ struct CheckOptions {
   bool update = false;                       ///< rewrite [expect] values from the results
   std::optional<std::filesystem::path> junit;  ///< write a JUnit XML report here
   std::optional<std::filesystem::path> report_root;  ///< write each scenario's report folder below
+  /// The glassgrind binary: each scenario runs in its own process
+  /// (`glassgrind __check-one`), so that a crash or hang fails that scenario
+  /// only. Empty: in this process.
+  std::string executable;
+  double timeout_s = 0.0;  ///< per scenario, with executable; 0 = no limit
   /// Throws Error on a bad shard, job count or filter.
   void validate() const;
 };
@@ -51,8 +58,20 @@ std::vector<CheckRow> evaluate_expectations(const Scenario& scenario, const nloh
 ScenarioCheck check_scenario(const Scenario& scenario, bool update,
                              const std::optional<std::filesystem::path>& report_dir = {});
 
+/// The hidden subcommand that runs one scenario file for run_check.
+inline constexpr std::string_view check_one_command = "__check-one";
+
+/// Loads and checks one scenario file with the options' filter, update and
+/// report root; a load error is the scenario's failure, not an exception.
+ScenarioCheck check_file(const std::filesystem::path& file, const CheckOptions& options);
+
+/// check_file's result as one line of JSON (what `__check-one` prints).
+std::string check_file_json(const std::filesystem::path& file, const CheckOptions& options);
+
 /// Runs the selected scenarios, prints the table to out, returns the number
-/// of scenarios that missed (0 = all passed).
+/// of scenarios that missed (0 = all passed). Sharding is by position in the
+/// sorted list of scenario files; the filter is applied to the scenarios'
+/// names within the shard.
 int run_check(const CheckOptions& options, std::ostream& out);
 
 /// Rewrites the `value = …` of each value expectation in the scenario file

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 #include <glassgrind/app/check.hpp>
+#include <glassgrind/app/files.hpp>
 #include <glassgrind/app/report.hpp>
 #include <glassgrind/app/scenario.hpp>
 #include <glassgrind/geometry/contour.hpp>
+#include <glassgrind/planner/toolpath.hpp>
 
 #include <functional>
 #include <string>
@@ -22,6 +24,9 @@ struct Part {
 Part read_part(const std::filesystem::path& file, const std::string& dxf_layer = {},
                int dxf_contour_index = -1);
 
+/// The files a scenario's run reads: the scenario, its part and its blank.
+std::vector<std::filesystem::path> scenario_inputs(const Scenario& scenario);
+
 /// Progress of a long run: fraction done in [0, 1] and what is running.
 using Progress = std::function<void(double fraction, const std::string& what)>;
 
@@ -34,7 +39,12 @@ struct ScenarioResult {
   double wall_time_s = 0.0;
 };
 
-/// Reads the part (and blank), plans and simulates every strategy.
+/// Throws Error, with the figures, if simulating these planned paths would
+/// need more memory than the machine has available (or ulimit -v allows).
+void refuse_if_too_large(const std::vector<planner::ToolPath>& paths, const Scenario& scenario);
+
+/// Reads the part (and blank), plans every strategy, refuses a run too large
+/// for the memory (refuse_if_too_large), and simulates every strategy.
 ScenarioResult run_scenario(const Scenario& scenario, const Progress& progress = {});
 
 /// Writes the report folder atomically: report.json, samples*.csv,
@@ -43,6 +53,11 @@ ScenarioResult run_scenario(const Scenario& scenario, const Progress& progress =
 /// rows are the scenario's checked expectations, shown on summary.png.
 void write_report(const ScenarioResult& result, const std::filesystem::path& dir, bool pages = true,
                   const std::vector<CheckRow>& rows = {});
+
+/// Whether dir holds a report.json of the glassgrind report schema.
+bool is_report_folder(const std::filesystem::path& dir);
+/// Report folders: replaced only when empty or a previous report.
+FolderKind report_folder_kind();
 
 /// Renders the PNG pages of a finished report folder into out_dir.
 void render_report_dir(const std::filesystem::path& report_dir, const std::filesystem::path& out_dir);

@@ -21,6 +21,7 @@ struct Expectation {
   double abs_tolerance = 0.0;
   double rel_tolerance = 0.0;
   SourceLocation where;    ///< the line in scenario.toml
+  SourceLocation value_where;  ///< where the expected number itself stands (rewritten by --update)
 };
 
 /// An ordering the strategies must keep: metric (a path inside each run)
@@ -53,6 +54,14 @@ struct Scenario {
 /// Reads and validates a scenario file. Throws Error with file:line:column for
 /// syntax errors, unknown keys, wrong types and out-of-range values.
 Scenario load_scenario(const std::filesystem::path& file);
+
+/// The name a scenario without a `name` key gets: its folder's name.
+std::string default_scenario_name(const std::filesystem::path& file);
+
+/// The folder `check --reports` writes a scenario's report to, below the
+/// root: its name with separators and control characters replaced by '_',
+/// a leading '.' too (never ".", ".." or hidden), never empty.
+std::string report_folder_name(std::string_view name);
 
 /// Finds scenario.toml files: `path` itself if it is a file, else every
 /// <dir>/*/scenario.toml below it, sorted by name.

@@ -17,6 +17,7 @@
 // (a second contour). A G0 that interrupts the contour is an error.
 #include <glassgrind/geometry/biarc.hpp>
 #include <glassgrind/geometry/contour.hpp>
+#include <glassgrind/geometry/file.hpp>
 #include <glassgrind/planner/toolpath.hpp>
 
 #include <cstdint>
@@ -111,6 +112,11 @@ struct WriteOptions {
   /// Throws Error if decimals is outside [3, 9].
   void validate() const;
 };
+
+/// The first header line of every wheel-centre program the writer makes.
+inline constexpr std::string_view wheel_program_marker = "glassgrind wheel-centre program";
+/// A wheel-centre program may replace only an earlier one.
+inline constexpr Replaceable wheel_program_replaceable{wheel_program_marker, "wheel-centre program"};
 
 /// Smallest and largest number of decimals the writer accepts.
 inline constexpr int min_write_decimals = 3;

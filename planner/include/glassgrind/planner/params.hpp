@@ -25,6 +25,15 @@ enum class AccelModel {
 std::string_view to_string(AccelModel m);
 AccelModel parse_accel_model(std::string_view text, SourceLocation where = {});
 
+/// Upper bounds of the parameters. No edge-grinding machine comes near them,
+/// and beyond them the planner's arithmetic would overflow or lose every
+/// digit; validate() refuses larger values, and so do the scenario and CLI
+/// readers, at their key.
+inline constexpr double max_param_length_mm = 1e5;          ///< radii, depths, lengths: 100 m
+inline constexpr double max_param_speed_mm_per_s = 1e5;     ///< feed: 100 m/s
+inline constexpr double max_param_accel_mm_per_s2 = 1e6;    ///< 1000 m/s^2, about 100 g
+inline constexpr double max_param_jerk_mm_per_s3 = 1e9;     ///< 10^6 m/s^3
+
 /// The grinding wheel.
 struct Wheel {
   double radius_mm = 75.0;  ///< R_T

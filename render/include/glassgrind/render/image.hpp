@@ -65,8 +65,10 @@ inline constexpr int png_compression_level = 3;
 /// Encodes image as PNG (8-bit RGB, no timestamps: deterministic). Throws
 /// glassgrind::Error if the image is empty or encoding fails.
 std::vector<std::uint8_t> encode_png(const Image& image);
-/// Writes image as PNG to file atomically: a temporary file in the same
-/// folder, then a rename. Throws glassgrind::Error (naming the file) on failure.
+/// Writes image as PNG to file atomically (glassgrind::write_file_atomic: a
+/// temporary file in the same folder, flushed, then a rename), replacing an
+/// existing file there: the caller checks that the folder is its own.
+/// Throws glassgrind::Error (naming the file) on failure.
 void write_png(const Image& image, const std::filesystem::path& file);
 /// Reads a PNG (or any format imgcodecs decodes) as RGB. Throws
 /// glassgrind::Error if the file is missing or does not decode.
