@@ -6,7 +6,8 @@ the trapezoidal time L/v + v/a, offset path lengths, and h_eq on arcs.
 
 Run it from the repository root: python3 scenarios/derive.py
 It rewrites scenarios/<name>/scenario.toml and the part program for every
-scenario below (not curtain-wall, whose numbers come from NOTES.md).
+scenario below (not curtain-wall, whose numbers come from docs/paper.md,
+"Check values").
 """
 import math
 import os

@@ -159,7 +159,7 @@ std::optional<FourArcSolution> try_solve_four_arc(const FourArcInput& in) {
         geometry::mm_per_s_to_mm_per_min(s.v_approach_mm_per_s));
   }
 
-  // Points and centres (eqs 5-11, 24-27 with the corrections in NOTES.md).
+  // Points and centres (eqs 5-11, 24-27 with the corrections in docs/paper.md, "Errata").
   const Vec2 b_dir(-std::cos(phi), std::sin(phi));
   const double R = s.big_r_mm, r = s.small_r_mm, t1 = s.theta1_rad;
   s.a = Vec2(0.0, rt);

@@ -105,7 +105,7 @@ sim::RunResult make_synthetic_rectangle_run(const SyntheticRunSpec& spec) {
   path.part.source = "synthetic-rectangle";
   path.part_ccw = true;
 
-  // Four-arc corner in the local frame (NOTES.md, section 2.3), all four alike.
+  // Four-arc corner in the local frame (docs/paper.md, "Local frame"), all four alike.
   const double phi = geometry::pi / 4;
   const double d = dc / std::sin(phi);                                                       // eq 2
   double theta1 = (1 - std::pow(45.0 / 90.0, 2)) * vmax * vmax / (2.0 * rt * a_path);        // eq 21, R_T for R

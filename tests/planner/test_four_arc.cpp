@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The paper's section 4 numbers and the invariants of NOTES.md.
+// The paper's section 4 numbers and the four-arc invariants (docs/paper.md,
+// "Check values" and "Invariants").
 #include <glassgrind/geometry/error.hpp>
 #include <glassgrind/planner/four_arc.hpp>
 
@@ -29,7 +30,7 @@ constexpr double tight_mm = 1e-12 * 1e3;  // invariants hold to ~1e-12 mm; allow
 
 TEST_CASE("the four-arc solution reproduces the paper's section 4 table", "[planner][four-arc]") {
   struct Row {
-    double phi_deg, d, theta1_deg, theta2_deg, big_r, small_r, v_c2_mm_min;  // NOTES.md
+    double phi_deg, d, theta1_deg, theta2_deg, big_r, small_r, v_c2_mm_min;  // docs/paper.md, "Check values"
     double paper_theta1_deg, paper_big_r, paper_small_r, paper_v_trans;      // the paper
   };
   const Row rows[] = {
@@ -39,7 +40,8 @@ TEST_CASE("the four-arc solution reproduces the paper's section 4 table", "[plan
   for (const Row& row : rows) {
     DYNAMIC_SECTION("phi = " << row.phi_deg) {
       const FourArcSolution s = solve_four_arc(section4(row.phi_deg));
-      // eq 2 exactly; NOTES.md prints d = 0.15233 for 58.6° where d_c/sin φ = 0.152305
+      // eq 2 exactly; the row's d = 0.15233 for 58.6° is 2.5e-5 above d_c/sin φ = 0.152305
+      // (docs/paper.md, "Check values")
       CHECK(s.d_mm == Approx(0.13 / std::sin(deg_to_rad(row.phi_deg))).epsilon(1e-15));
       CHECK(s.d_mm == Approx(row.d).margin(3e-5));
       CHECK(rad_to_deg(s.theta1_rad) == Approx(row.theta1_deg).margin(5e-4));
@@ -63,7 +65,8 @@ TEST_CASE("the four-arc solution reproduces the paper's section 4 table", "[plan
   }
 }
 
-TEST_CASE("the invariants of NOTES.md hold over a sweep of phi", "[planner][four-arc]") {
+// docs/paper.md, "Invariants"
+TEST_CASE("the four-arc invariants hold over a sweep of phi", "[planner][four-arc]") {
   for (double phi_deg = 5.0; phi_deg <= 85.0; phi_deg += 1.0) {
     FourArcInput in = section4(phi_deg);
     const FourArcSolution s = solve_four_arc(in);

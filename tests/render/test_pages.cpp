@@ -50,7 +50,7 @@ std::vector<char> bytes_of(const fs::path& f) {
 }  // namespace
 
 TEST_CASE("the four-arc closed forms reproduce the paper's radii", "[render][radii]") {
-  // NOTES.md check values (section 4): R_T 75 mm, d_c 0.13 mm.
+  // docs/paper.md, "Check values" (section 4): R_T 75 mm, d_c 0.13 mm.
   const FourArcRadii a = four_arc_radii(geometry::deg_to_rad(17.386), geometry::deg_to_rad(29.3), 75.0, 0.13);
   CHECK(a.big_r_mm == Approx(76.6165).margin(1e-3));
   CHECK(a.small_r_mm == Approx(74.5616).margin(1e-3));

@@ -32,7 +32,7 @@ struct FourArcInput {
 /// r; the centre lies on the bisector) and DE (centre o4, radius R).
 struct FourArcSolution {
   double d_mm = 0.0;         ///< eq 2
-  double theta1_rad = 0.0;   ///< eq 21 (with R_T, see NOTES.md)
+  double theta1_rad = 0.0;   ///< eq 21 (with R_T: docs/paper.md, "Errata")
   double theta2_rad = 0.0;   ///< eq 4
   double big_r_mm = 0.0;     ///< eq 13
   double small_r_mm = 0.0;   ///< eq 14
@@ -70,7 +70,8 @@ FourArcSolution solve_four_arc(const FourArcInput& in);
 /// tangent corners: the turn is too small to lift the wheel by d).
 std::optional<FourArcSolution> try_solve_four_arc(const FourArcInput& in);
 
-/// The reflection about the bisector line (eqs 26-27, corrected in NOTES.md).
+/// The reflection about the bisector line (eqs 26-27 as corrected in
+/// docs/paper.md, "Errata").
 Vec2 reflect_about_bisector(const Vec2& p, double phi_rad);
 
 }  // namespace glassgrind::planner
