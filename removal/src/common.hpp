@@ -228,6 +228,32 @@ class BoxTree {
       }
     }
   }
+  /// Branch and bound: calls fn(i) for every item whose box b has
+  /// lower(b) <= bound() when reached, the nearer child first (lower(b)
+  /// bounds from below some cost over the box; fn may lower bound()). Finds
+  /// the least cost over the items visiting few more than the answer.
+  template <class Lower, class Bound, class Fn>
+  void query_nearest_first(Lower&& lower, Bound&& bound, Fn&& fn) const {
+    if (nodes_.empty()) return;
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[static_cast<std::size_t>(stack[--top])];
+      if (lower(n.box) > bound()) continue;
+      if (n.left < 0) {
+        for (int i = n.begin; i < n.end; ++i) {
+          const int item = items_[static_cast<std::size_t>(i)];
+          if (lower(boxes_[static_cast<std::size_t>(item)]) <= bound()) fn(item);
+        }
+      } else if (top + 2 <= 128) {
+        const bool left_first = lower(nodes_[static_cast<std::size_t>(n.left)].box) <=
+                                lower(nodes_[static_cast<std::size_t>(n.right)].box);
+        stack[top++] = left_first ? n.right : n.left;  // popped second
+        stack[top++] = left_first ? n.left : n.right;
+      }
+    }
+  }
   bool empty() const { return nodes_.empty(); }
 
  private:
@@ -241,6 +267,39 @@ class BoxTree {
   std::vector<int> items_;
   std::vector<Box> boxes_;
   std::vector<Vec2> centres_;
+};
+
+/// Boxes added one at a time (ids 0, 1, 2, … in order) and queried by
+/// overlap while they are being added: the fast engine's closed path pieces,
+/// which grow with the path. A logarithmic set of static BoxTrees over
+/// consecutive id ranges of decreasing size (two of equal size are merged into
+/// one), and the newest boxes, fewer than growing_index_batch, scanned as a
+/// list. Adding costs O(log² n) amortised, a query O(log² n + answers): a
+/// query no longer grows with the length of the path (a scan of every piece
+/// made a 100,000-move part quadratic).
+class GrowingBoxIndex {
+ public:
+  void add(const Box& b);
+  std::size_t size() const { return boxes_.size(); }
+  const Box& box(int id) const { return boxes_[static_cast<std::size_t>(id)]; }
+  /// Calls fn(id) for every box that intersects q, in no particular order.
+  template <class Fn>
+  void query(const Box& q, Fn&& fn) const {
+    for (const Level& lv : levels_)
+      lv.tree.query([&](const Box& b) { return b.intersects(q); }, [&](int i) { fn(lv.first + i); });
+    for (std::size_t i = static_cast<std::size_t>(tail_first_); i < boxes_.size(); ++i)
+      if (boxes_[i].intersects(q)) fn(static_cast<int>(i));
+  }
+
+ private:
+  struct Level {
+    int first = 0, count = 0;
+    BoxTree tree;
+  };
+  void build_level(Level& lv) const;
+  std::vector<Box> boxes_;
+  std::vector<Level> levels_;
+  int tail_first_ = 0;  ///< boxes from this id on are in no tree yet
 };
 
 /// Squared minimum and maximum distance from c to box b.
@@ -293,34 +352,6 @@ class StockIndex {
   const std::vector<Edge>& edges() const { return edges_; }
   const BoxTree& tree() const { return tree_; }
   const Box& bbox() const { return bbox_; }
-  /// Edges registered in the grid cells that box b overlaps (may repeat).
-  template <class Fn>
-  void edges_near(const Box& b, Fn&& fn) const {
-    if (nx_ == 0) return;
-    const int i0 = std::max(0, cell_x(b.x0)), i1 = std::min(nx_ - 1, cell_x(b.x1));
-    const int j0 = std::max(0, cell_y(b.y0)), j1 = std::min(ny_ - 1, cell_y(b.y1));
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
-        const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
-                              static_cast<std::size_t>(i);
-        for (int k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k)
-          fn(cell_edges_[static_cast<std::size_t>(k)]);
-      }
-  }
-  /// True if some grid cell without an edge lies in the stock (else every
-  /// point of the stock is in a cell with an edge).
-  bool has_inner_cells() const { return inner_cells_; }
-  /// Calls fn(box) for every grid cell that has an edge registered in it.
-  template <class Fn>
-  void cells_with_edges(Fn&& fn) const {
-    for (int j = 0; j < ny_; ++j)
-      for (int i = 0; i < nx_; ++i) {
-        const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
-                              static_cast<std::size_t>(i);
-        if (cell_begin_[c + 1] > cell_begin_[c])
-          fn(Box{ox_ + i * h_, oy_ + j * h_, ox_ + (i + 1) * h_, oy_ + (j + 1) * h_});
-      }
-  }
   std::size_t memory_bytes() const;
 
  private:
@@ -334,7 +365,6 @@ class StockIndex {
   std::vector<int> cell_begin_;
   std::vector<int> cell_edges_;
   std::vector<unsigned char> centre_inside_;
-  bool inner_cells_ = false;
 };
 
 /// The workpiece both engines start from.
@@ -353,8 +383,20 @@ struct Workpiece {
   const ExactRegion& stock() const;
   mutable std::shared_ptr<const ExactRegion> stock_exact;
   std::vector<CornerTip> tips;
+  BoxTree tip_tree;         ///< over the tips' points Q
   BoxTree part_tree;        ///< over part.segments
   std::vector<Box> part_boxes;
+  /// True if p lies inside the polygon part_ring, by the parity of its edges
+  /// crossed by the ray from p to +x: the answer of a scan of every edge,
+  /// from only the edges whose boxes that ray meets.
+  bool in_part_ring(const Vec2& p) const;
+  /// Over the edges of part_ring (edge i from vertex i to i − 1), built by
+  /// the first in_part_ring (most runs need a few, or none).
+  mutable BoxTree part_ring_tree;
+  /// Where the part's local frame sits: the engines take and give
+  /// coordinates relative to it (make_engine translates), so the engines'
+  /// absolute tolerances are the same for a part anywhere.
+  Vec2 origin = Vec2::Zero();
 };
 
 /// True if no edge of ring a comes within ~1e-9 of the coordinates' scale of
@@ -379,11 +421,26 @@ class CycleGeometry {
   /// part lies within 2 mm of p, the stock's thickness at most; otherwise the
   /// nearest of the part segments that reach the wheel).
   Vec2 nearest_part_point(const Vec2& p) const;
+  /// Tips and part segments measured so far (the engines' work counts).
+  long tips_tested() const { return tips_tested_; }
+  long segments_tested() const { return segments_tested_; }
 
  private:
+  /// The point of the segments in near_ nearest to p, if nearer than
+  /// sqrt(best2); best2 becomes its squared distance.
+  Vec2 nearest_near(const Vec2& p, double& best2) const;
+  /// Keeps in tip_cand_ the tips that can be the nearest for points
+  /// within mu of c.
+  void refresh_tips(const Vec2& c, double mu);
   const Workpiece* wp_;
+  Vec2 tip_ref_ = Vec2(1e300, 1e300);
+  std::vector<int> tip_cand_;  ///< tips that may be nearest within mu of tip_ref_, in order
+  long tips_tested_ = 0;
+  mutable long segments_tested_ = 0;
   Vec2 ref_ = Vec2(1e300, 1e300);
   std::vector<int> near_;  ///< part segments within reach of ref_
+  BoxTree near_tree_;      ///< over near_ (its boxes), when near_ is long
+  std::vector<Box> near_boxes_;
   double reach_ = 0.0;
   /// A point known to be inside the part or not, and its distance to the
   /// part's boundary: every point closer to it than that is on the same side.

@@ -14,4 +14,20 @@ std::unique_ptr<Engine> make_fast_engine(Workpiece wp, bool direct_crescent = tr
 /// The cycles a fast engine has solved with the direct crescent construction.
 long direct_crescent_cycles(const Engine& fast);
 
+/// What a fast engine has examined so far, summed over its cycles: for the
+/// tests that check that the work per cycle does not grow with the length of
+/// the path (a scan of every closed piece at each refresh, or of every tip
+/// at each cycle, made a part of many short moves quadratic).
+struct FastEngineWork {
+  long cycles = 0;
+  long refreshes = 0;         ///< refreshes of the candidates (every 0.5 mm of travel)
+  long closed_pieces = 0;     ///< pieces of the recorded path
+  long pieces_tested = 0;     ///< closed pieces tested against a refresh's region
+  long exclusions = 0;        ///< exclusion regions handed to the front solver
+  long stock_edges = 0;       ///< stock edges reaching a cycle's annulus
+  long tips_tested = 0;       ///< corner tips measured for the nearest one
+  long part_segments_tested = 0;  ///< part segments measured for the nearest part point
+};
+FastEngineWork fast_engine_work(const Engine& fast);
+
 }  // namespace glassgrind::removal::detail

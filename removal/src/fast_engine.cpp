@@ -18,7 +18,10 @@
 // annular sector and two end discs for an arc. So U_(k−1) near the wheel is a
 // union of a handful of primitives: the last step (exact chord stadium), the
 // older part of the current piece, and the closed pieces that can reach the
-// wheel (found from a BVH query cached for 0.5 mm of travel). Of these, the
+// wheel (found, for 0.5 mm of travel at a time, from an index of the closed
+// pieces that grows with the path: GrowingBoxIndex, so a refresh costs
+// O(log² n) plus the pieces it finds, not a scan of the n pieces of a
+// 100,000-move part). Of these, the
 // ones that provably cannot reach the part of Σ_k outside the disc at c_(k−1)
 // (StepAhead: two linear tests over a convex region) are left out; on a path
 // of curvature radius above ~1.5 R_T that is all but the last step.
@@ -51,12 +54,16 @@
 // ε = 1e-10 mm, far above rounding (~1e-13 mm) and far below anything
 // measured (the ring lost between cycles is 2ε × the cut width).
 //
-// The exact stock is only built at finish(), per 4 mm tile: a tile whose
-// stock lies (to 1e-9 mm) in one convex part of a swept region, or whose
-// stock boundary lies in the union of the convex parts of the swept regions
-// reaching it, is empty; the others get an exact CGAL Boolean (Epeck) of the
-// tile's stock minus those swept regions (caps polygonised with a 1e-5 mm
-// chord, finely only where they pass the tile). The per-cycle areas and this
+// The exact stock is only built at finish(), per 4 mm tile. Only the tiles
+// that a stock edge meets are visited, and the runs of tiles between two of
+// them in a row that lie in the stock (one point query a run): the stock's
+// box of tiles, millions for a stock band round a part many metres across,
+// is never scanned. A tile whose stock lies (to 1e-9 mm) in one convex part
+// of a swept region, or whose stock boundary lies in the union of the convex
+// parts of the swept regions reaching it, is empty; the others get an exact
+// CGAL Boolean (Epeck) of the tile's stock minus those swept regions (caps
+// polygonised with a 1e-5 mm chord, finely only where they pass the tile).
+// The per-cycle areas and this
 // exact remainder are independent computations, so removed + remaining =
 // initial is a real check (1e-7 on the test paths).
 //
@@ -73,15 +80,27 @@
 // by cycle. Point queries are answered from the last few where the new point
 // lies in a disc about an old one that no stock edge meets.
 //
+// Coordinates are local to the part (make_engine translates the workpiece
+// and every wheel centre by the part's rounded box centre, exactly), so the
+// absolute tolerances above mean the same for a part anywhere on the table;
+// Workpiece::origin turns positions in messages back.
+//
 // Cost per cycle on the curtain wall (0.93 µs on average): ~0.4 µs of solver
 // time on the direct path, ~1.3 µs at the four-arc corners (five exclusions,
 // ~10 clipped curves), the rest candidate selection, metrics and the path
 // recorder. Stock edges wholly behind c_(k−1) are left out (F cannot reach
 // there), and a cycle whose annulus ahead of c_(k−1) meets no stock edge
-// costs one point query (the wheel lifted off a corner tip).
+// costs one point query (the wheel lifted off a corner tip). Nothing a cycle
+// does grows with the length of the path: the nearest tip and part segment
+// come from trees too (CycleGeometry), and so do the tips' neighbourhoods in
+// the final analysis; what a cycle examines grows only with the density of
+// moves near the wheel (a polygon of 3 mm chords: ~30 pieces a refresh, ~3 µs
+// a cycle).
 // ──────────────────────────────────────────────────────────────────────────
 #include "engines.hpp"
 #include "front.hpp"
+
+#include <cstdint>
 
 namespace glassgrind::removal::detail {
 
@@ -92,8 +111,14 @@ constexpr double eps_mm = 1e-10;
 constexpr double refresh_mm = 0.5;
 /// Chord error of the swept regions subtracted at finish() (mm).
 constexpr double finish_chord_mm = 1e-5;
+/// A tile counts as met by a stock edge that passes within this (mm) of it:
+/// far above the rounding of the tile's sides and of the edge's clipping.
+constexpr double tile_pad_mm = 1e-6;
 /// Margin of the per-cycle annulus (mm).
 constexpr double annulus_margin_mm = 1e-7;
+/// Margin (mm) beyond R_T within which a closed piece counts as reaching the
+/// region of the cycles until the next refresh (far above rounding).
+constexpr double piece_reach_margin_mm = 1e-6;
 
 /// Liang–Barsky clip of segment a–b to box b; false if outside.
 bool clip_to_box(Vec2& a, Vec2& b, const Box& bx) {
@@ -185,6 +210,14 @@ class FastEngine final : public Engine {
     solver_.enable_crescent(direct_crescent);
   }
   long direct_crescent_cycles() const { return solver_.crescent_cycles(); }
+  FastEngineWork work() const {
+    FastEngineWork w = work_;
+    w.cycles = cycle_;
+    w.closed_pieces = static_cast<long>(path_.closed().size());
+    w.tips_tested = geo_.tips_tested();
+    w.part_segments_tested = geo_.segments_tested();
+    return w;
+  }
 
   CycleMetrics step(const Vec2& c, const Vec2& /*v*/, double /*dt_s*/) override {
     const long k = cycle_++;
@@ -269,11 +302,13 @@ class FastEngine final : public Engine {
                                  return !last_step && ahead.misses(w, R + eps_mm);
                                }),
                 ex_.end());
+      work_.exclusions += static_cast<long>(ex_.size());
+      work_.stock_edges += static_cast<long>(near_.size());
       const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, near_, rin, rout, stock_, roi_);
       record(m, fr, s);
       advance(c);
     } catch (const std::exception& e) {
-      rethrow_at_cycle(k, c, e);
+      rethrow_at_cycle(k, c + wp_.origin, e);  // where the machine sees it
     }
     return m;
   }
@@ -293,10 +328,15 @@ class FastEngine final : public Engine {
   void advance(const Vec2& c) {
     const std::size_t nclosed = path_.closed().size();
     path_.add(c);
-    for (std::size_t i = nclosed; i < path_.closed().size(); ++i)
+    for (std::size_t i = nclosed; i < path_.closed().size(); ++i) {
+      pieces_.add(reach_box(static_cast<int>(i)));
       if (relevant_to_roi(static_cast<int>(i))) relevant_.push_back(static_cast<int>(i));
+    }
     prev_ = c;
   }
+
+  /// The box within which closed piece i's swept region can reach.
+  Box reach_box(int piece) const { return path_.closed_core_box(piece).inflated(wp_.R + piece_reach_margin_mm); }
 
   void record(CycleMetrics& m, const FrontResult& fr, double s) {
     const double a = std::max(0.0, fr.area);
@@ -373,19 +413,30 @@ class FastEngine final : public Engine {
     // sagitta of its chord across the box
     const double diag = roi_.empty() ? 0.0 : std::hypot(roi_.x1 - roi_.x0, roi_.y1 - roi_.y0);
     roi_ = roi_.inflated(refresh_mm + 1.0 + diag * diag / (8.0 * R));
+    // the closed pieces that can reach the region, from the index (in
+    // piece order, as a scan of all of them would give)
+    ++work_.refreshes;
     relevant_.clear();
-    for (std::size_t i = 0; i < path_.closed().size(); ++i)
-      if (relevant_to_roi(static_cast<int>(i))) relevant_.push_back(static_cast<int>(i));
+    if (!roi_.empty()) {
+      pieces_.query(roi_, [&](int i) {
+        ++work_.pieces_tested;
+        if (relevant_to_roi(i)) relevant_.push_back(i);
+      });
+      std::sort(relevant_.begin(), relevant_.end());
+    }
   }
 
   bool relevant_to_roi(int piece) const {
-    if (roi_.empty() || !path_.closed_core_box(piece).inflated(wp_.R + 1e-6).intersects(roi_)) return false;
+    if (roi_.empty() || !pieces_.box(piece).intersects(roi_)) return false;
     Sweep w = path_.closed_sweep(piece);
     w.rho = wp_.R;
-    return PathRecorder::core_box_distance(w, roi_) <= wp_.R + 1e-6;
+    return PathRecorder::core_box_distance(w, roi_) <= wp_.R + piece_reach_margin_mm;
   }
 
-  /// The remaining stock, exact, tile by tile.
+  /// The remaining stock, exact, tile by tile. Only the tiles that a stock
+  /// edge meets and the tiles between them in a row that lie in the stock are
+  /// visited (in the order of a scan of every tile), not every tile of the
+  /// stock's box: a stock band round a part many metres across has millions.
   std::vector<Ring> remaining_rings() const {
     std::vector<Ring> out;
     const std::vector<Sweep> sweeps = path_.all_sweeps(wp_.R);
@@ -398,79 +449,97 @@ class FastEngine final : public Engine {
     const double ox = sb.x0 - 1e-3, oy = sb.y0 - 1e-3;
     const int nx = static_cast<int>(std::ceil((sb.x1 - ox) / tile_mm)) + 1;
     const int ny = static_cast<int>(std::ceil((sb.y1 - oy) / tile_mm)) + 1;
-    std::vector<int> stamp(stock_.edges().size(), -1);
+    const std::vector<std::int64_t> busy = tiles_met_by_edges(ox, oy, nx, ny);
     std::vector<Vec2> verts;
     std::vector<std::pair<Vec2, Vec2>> bound;
     std::vector<int> near;
-    // the tiles a stock edge may meet: those overlapping a grid cell with an
-    // edge (on a panel, a few thousand of the ~100,000)
-    std::vector<unsigned char> busy(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), 0);
-    stock_.cells_with_edges([&](const Box& cb) {
-      const int i0 = std::max(0, floor_int((cb.x0 - ox) / tile_mm) - 1);
-      const int i1 = std::min(nx - 1, floor_int((cb.x1 - ox) / tile_mm) + 1);
-      const int j0 = std::max(0, floor_int((cb.y0 - oy) / tile_mm) - 1);
-      const int j1 = std::min(ny - 1, floor_int((cb.y1 - oy) / tile_mm) + 1);
-      for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i) busy[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + i] = 1;
-    });
-    int tile_id = 0;
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i, ++tile_id) {
-        const Box tb{ox + i * tile_mm, oy + j * tile_mm, ox + (i + 1) * tile_mm, oy + (j + 1) * tile_mm};
-        verts.clear();
-        bound.clear();
-        // a tile away from every cell with an edge is all stock or none, and
-        // none when every cell in the stock has an edge (a thin band)
-        const bool busy_tile = busy[static_cast<std::size_t>(tile_id)] != 0;
-        if (!busy_tile && !stock_.has_inner_cells()) continue;
-        const Edge* base = stock_.edges().data();
-        if (busy_tile) {
-          stock_.edges_near(tb, [&](int e) {
-            if (stamp[static_cast<std::size_t>(e)] == tile_id) return;
-            stamp[static_cast<std::size_t>(e)] = tile_id;
-            Vec2 a = base[e].a, b = base[e].b;
-            if (clip_to_box(a, b, tb)) {
-              verts.push_back(a);
-              verts.push_back(b);
-              bound.emplace_back(a, b);
-            }
-          });
-        }
-        const Vec2 corners[4] = {{tb.x0, tb.y0}, {tb.x1, tb.y0}, {tb.x1, tb.y1}, {tb.x0, tb.y1}};
-        if (verts.empty()) {
-          // no stock edge crosses the tile: it is all stock or none, one
-          // query tells
-          if (!stock_.inside(0.5 * (corners[0] + corners[2]))) continue;
-          verts.assign(corners, corners + 4);
-        } else {
-          for (const Vec2& q : corners)
-            if (stock_.inside(q)) verts.push_back(q);
-        }
-        near.clear();
-        tree.query([&](const Box& b) { return b.intersects(tb); }, [&](int s) {
-          const Sweep& w = sweeps[static_cast<std::size_t>(s)];
-          if (PathRecorder::core_box_distance(w, tb) <= w.rho + clear_tolerance_mm) near.push_back(s);
+    const Edge* base = stock_.edges().data();
+    // a tile that no stock edge meets is all stock or none (known_inside)
+    auto visit = [&](int i, int j, bool known_inside) {
+      const Box tb{ox + i * tile_mm, oy + j * tile_mm, ox + (i + 1) * tile_mm, oy + (j + 1) * tile_mm};
+      verts.clear();
+      bound.clear();
+      if (!known_inside) {
+        stock_.tree().query([&](const Box& b) { return b.intersects(tb); }, [&](int e) {
+          Vec2 a = base[e].a, b = base[e].b;
+          if (clip_to_box(a, b, tb)) {
+            verts.push_back(a);
+            verts.push_back(b);
+            bound.emplace_back(a, b);
+          }
         });
-        bool covered = false;
-        for (int s : near) {
-          const Sweep& w = sweeps[static_cast<std::size_t>(s)];
-          if (covers(w, verts)) {
-            covered = true;
-            break;
-          }
-        }
-        if (!covered && covered_by_union(near, sweeps, tb, bound)) covered = true;
-        if (covered) continue;
-        ExactRegion reg = ExactRegion::intersection_of(wp_.stock(), ExactRegion::box(tb));
-        if (reg.empty()) continue;
-        for (int s : near)
-          for (const Ring& poly : sweeps[static_cast<std::size_t>(s)].polygons(finish_chord_mm, tb.inflated(0.01))) {
-            reg.difference(ExactRegion::polygon(poly));
-            if (reg.empty()) break;
-          }
-        for (Ring& r : reg.rings()) out.push_back(std::move(r));
       }
+      const Vec2 corners[4] = {{tb.x0, tb.y0}, {tb.x1, tb.y0}, {tb.x1, tb.y1}, {tb.x0, tb.y1}};
+      if (verts.empty()) {
+        // no stock edge crosses the tile: it is all stock or none, one
+        // query tells
+        if (!known_inside && !stock_.inside(0.5 * (corners[0] + corners[2]))) return;
+        verts.assign(corners, corners + 4);
+      } else {
+        for (const Vec2& q : corners)
+          if (stock_.inside(q)) verts.push_back(q);
+      }
+      near.clear();
+      tree.query([&](const Box& b) { return b.intersects(tb); }, [&](int s) {
+        const Sweep& w = sweeps[static_cast<std::size_t>(s)];
+        if (PathRecorder::core_box_distance(w, tb) <= w.rho + clear_tolerance_mm) near.push_back(s);
+      });
+      for (int s : near)
+        if (covers(sweeps[static_cast<std::size_t>(s)], verts)) return;
+      if (covered_by_union(near, sweeps, tb, bound)) return;
+      ExactRegion reg = ExactRegion::intersection_of(wp_.stock(), ExactRegion::box(tb));
+      if (reg.empty()) return;
+      for (int s : near)
+        for (const Ring& poly : sweeps[static_cast<std::size_t>(s)].polygons(finish_chord_mm, tb.inflated(0.01))) {
+          reg.difference(ExactRegion::polygon(poly));
+          if (reg.empty()) break;
+        }
+      for (Ring& r : reg.rings()) out.push_back(std::move(r));
+    };
+    for (std::size_t k = 0; k < busy.size(); ++k) {
+      const int j = static_cast<int>(busy[k] / nx), i = static_cast<int>(busy[k] % nx);
+      visit(i, j, false);
+      // the tiles up to the next one an edge meets in this row (none after
+      // the row's last: the row runs on beyond the stock's box) lie all in
+      // the stock or all outside it
+      if (k + 1 == busy.size() || busy[k + 1] / nx != j) continue;
+      const int next = static_cast<int>(busy[k + 1] % nx);
+      if (next == i + 1) continue;
+      const Vec2 centre(ox + (i + 1.5) * tile_mm, oy + (j + 0.5) * tile_mm);
+      if (!stock_.inside(centre)) continue;
+      for (int g = i + 1; g < next; ++g) visit(g, j, true);
+    }
     return out;
+  }
+
+  /// The tiles (id j·nx + i, sorted) that a stock edge meets or passes
+  /// within tile_pad_mm of.
+  std::vector<std::int64_t> tiles_met_by_edges(double ox, double oy, int nx, int ny) const {
+    std::vector<std::int64_t> ids;
+    auto tile_x = [&](double x) { return std::clamp(floor_int((x - ox) / tile_mm), 0, nx - 1); };
+    auto tile_y = [&](double y) { return std::clamp(floor_int((y - oy) / tile_mm), 0, ny - 1); };
+    for (const Edge& e : stock_.edges()) {
+      const double ylo = std::min(e.a.y(), e.b.y()), yhi = std::max(e.a.y(), e.b.y());
+      const Vec2 d = e.b - e.a;
+      for (int j = tile_y(ylo - tile_pad_mm), j1 = tile_y(yhi + tile_pad_mm); j <= j1; ++j) {
+        // the part of the edge in the row, grown by the pad
+        const double yb0 = oy + j * tile_mm - tile_pad_mm, yb1 = oy + (j + 1) * tile_mm + tile_pad_mm;
+        double t0 = 0.0, t1 = 1.0;
+        if (d.y() != 0.0) {
+          double ta = (yb0 - e.a.y()) / d.y(), tb = (yb1 - e.a.y()) / d.y();
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(0.0, ta);
+          t1 = std::min(1.0, tb);
+        }
+        const double xa = e.a.x() + t0 * d.x(), xb = e.a.x() + t1 * d.x();
+        const int i1 = tile_x(std::max(xa, xb) + tile_pad_mm);
+        for (int i = tile_x(std::min(xa, xb) - tile_pad_mm); i <= i1; ++i)
+          ids.push_back(static_cast<std::int64_t>(j) * nx + i);
+      }
+    }
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    return ids;
   }
 
   /// True if the boundary of the tile's stock (the clipped stock edges and
@@ -619,6 +688,7 @@ class FastEngine final : public Engine {
   std::vector<Edge> near_;  ///< the candidates that reach this cycle's annulus
   std::vector<Sweep> ex_;
   std::vector<int> relevant_;
+  GrowingBoxIndex pieces_;  ///< reach_box of every closed piece, by piece number
   Box roi_;
   Vec2 ref_ = Vec2::Zero();
   double s_cap_ = 0.0;
@@ -627,6 +697,7 @@ class FastEngine final : public Engine {
   Vec2 prev_ = Vec2::Zero();
   long cycle_ = 0;
   double removed_ = 0.0;
+  FastEngineWork work_;
 };
 }  // namespace
 
@@ -637,6 +708,11 @@ std::unique_ptr<Engine> make_fast_engine(Workpiece wp, bool direct_crescent) {
 long direct_crescent_cycles(const Engine& fast) {
   const auto* e = dynamic_cast<const FastEngine*>(&fast);
   return e ? e->direct_crescent_cycles() : 0;
+}
+
+FastEngineWork fast_engine_work(const Engine& fast) {
+  const auto* e = dynamic_cast<const FastEngine*>(&fast);
+  return e ? e->work() : FastEngineWork{};
 }
 
 }  // namespace glassgrind::removal::detail

@@ -50,6 +50,33 @@ int BoxTree::build_node(int begin, int end, int depth) {
 }
 
 namespace {
+/// Boxes kept in the growing index's plain list before they get a tree of
+/// their own.
+constexpr std::size_t growing_index_batch = 32;
+}  // namespace
+
+void GrowingBoxIndex::build_level(Level& lv) const {
+  const auto b = boxes_.begin() + lv.first;
+  lv.tree.build(std::vector<Box>(b, b + lv.count));
+}
+
+void GrowingBoxIndex::add(const Box& box) {
+  boxes_.push_back(box);
+  const int n = static_cast<int>(boxes_.size());
+  if (static_cast<std::size_t>(n - tail_first_) < growing_index_batch) return;
+  levels_.push_back({tail_first_, n - tail_first_, {}});
+  tail_first_ = n;
+  // merge while the newest level is as large as the one before it: the
+  // sizes then halve at least from level to level, so there are O(log n)
+  while (levels_.size() >= 2 && levels_[levels_.size() - 2].count <= levels_.back().count) {
+    Level& a = levels_[levels_.size() - 2];
+    a.count += levels_.back().count;
+    levels_.pop_back();
+  }
+  build_level(levels_.back());
+}
+
+namespace {
 inline double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return cross(b - a, c - a); }
 }  // namespace
 
@@ -76,7 +103,6 @@ void StockIndex::build(const std::vector<Ring>& rings) {
   cell_begin_.clear();
   cell_edges_.clear();
   centre_inside_.clear();
-  inner_cells_ = false;
   if (edges_.empty()) return;
   const double w = bbox_.x1 - bbox_.x0, hgt = bbox_.y1 - bbox_.y0;
   // The stock is a thin band, so most cells of the box are empty: size the
@@ -152,7 +178,6 @@ void StockIndex::build(const std::vector<Ring>& rings) {
       const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
                             static_cast<std::size_t>(i);
       centre_inside_[c] = static_cast<unsigned char>(k & 1u);
-      if ((k & 1u) && cell_begin_[c + 1] == cell_begin_[c]) inner_cells_ = true;
     }
   }
 }

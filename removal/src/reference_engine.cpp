@@ -7,8 +7,8 @@
 // Model. ΔA_k = area(stock_k ∩ hull(D_(k-1), D_k)): the wheel moves
 // continuously between samples, so no cusps of height s²/(8 R_T) are left
 // between successive discs (with discs alone, 6 nm high at 0.06 mm steps).
-// Both engines use this model; it equals DESIGN.md's disc definition except
-// for those cusps.
+// Both engines use this model; it equals the disc-only definition in
+// docs/design.md, "Depth metrics", except for those cusps.
 //
 // The caps of the swept region are polygonised with chord error
 // reference_chord_mm, vertices at the equal-area radius, finely only where
@@ -141,7 +141,7 @@ class ReferenceEngine final : public Engine {
       path_.add(c);
       prev_ = c;
     } catch (const std::exception& e) {
-      rethrow_at_cycle(k, c, e);
+      rethrow_at_cycle(k, c + wp_.origin, e);  // where the machine sees it
     }
     return m;
   }

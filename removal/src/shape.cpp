@@ -21,6 +21,9 @@ namespace glassgrind::removal::detail {
 namespace {
 /// Longest stretch of a normal ray searched for stock (mm).
 constexpr double undercut_ray_mm = 50.0;
+/// Margin (mm) by which a segment's box is grown when it is searched for
+/// the stations on it (which are rounded, and on arcs rotated step by step).
+constexpr double station_box_margin_mm = 1e-6;
 
 double tri_disc(const Vec2& A, const Vec2& B, double r) {
   // signed area of triangle (0, A, B) ∩ disc(0, r)
@@ -112,6 +115,14 @@ class Stations {
     if (part_.segments.empty()) return Vec2(1.0, 0.0);
     const Segment& last = part_.segments.back();
     return last.tangent_at(last.length_mm());
+  }
+
+  /// Index of the first station of every segment, and the total at the end.
+  std::vector<std::size_t> first_stations() const {
+    std::vector<std::size_t> first(part_.segments.size() + 1, 0);
+    for (std::size_t i = 0; i < part_.segments.size(); ++i)
+      first[i + 1] = first[i] + static_cast<std::size_t>(steps(part_.segments[i]));
+    return first;
   }
 
  private:
@@ -237,29 +248,50 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
   }
   fs.remaining_rings = std::move(remaining);
 
-  // corners
+  // corners. The remaining rings and the stations near a tip are found from
+  // trees (the rings' boxes, the part's segments, whose stations are
+  // consecutive), not by a scan per tip: a part of many short moves has as
+  // many tips
+  std::vector<Box> ring_boxes(wp.tips.empty() ? 0 : fs.remaining_rings.size());
+  for (std::size_t i = 0; i < ring_boxes.size(); ++i)
+    for (const Vec2& p : fs.remaining_rings[i]) ring_boxes[i].add(p);
+  BoxTree ring_tree;
+  ring_tree.build(ring_boxes);
+  const std::vector<std::size_t> first_station = stations.first_stations();
+  std::vector<int> found;
   for (const CornerTip& tip : wp.tips) {
     CornerShape cs;
     cs.id = tip.id;
     cs.design_angle_rad = tip.design_angle_rad;
-    for (const Ring& r : fs.remaining_rings) {
-      Box b;
-      for (const Vec2& p : r) b.add(p);
-      if (box_min_dist(b, tip.q) > tip_radius_mm) continue;
-      cs.stock_near_tip_mm2 += ring_disc_area(r, tip.q, tip_radius_mm);
-    }
+    found.clear();
+    ring_tree.query([&](const Box& b) { return box_min_dist(b, tip.q) <= tip_radius_mm; },
+                    [&](int i) { found.push_back(i); });
+    std::sort(found.begin(), found.end());  // summed in ring order
+    for (const int i : found)
+      cs.stock_near_tip_mm2 += ring_disc_area(fs.remaining_rings[static_cast<std::size_t>(i)], tip.q, tip_radius_mm);
+    // the first of the stations nearest Q, and the deepest undercut within
+    // tip_radius_mm of it: a branch-and-bound search over the segments, which
+    // keeps every segment that can hold a station as near as the nearest
+    // found so far or within tip_radius_mm
     std::size_t iq = 0;
     double best = 1e300;
     const std::vector<DeviationSample>& st = fs.deviation;
-    for (std::size_t i = 0; i < st.size(); ++i) {
-      const double dq2 = (st[i].p - tip.q).squaredNorm();
-      if (dq2 < best) {
-        best = dq2;
-        iq = i;
-      }
-      if (dq2 <= sq(tip_radius_mm))
-        cs.max_undercut_mm = std::max(cs.max_undercut_mm, fs.deviation[i].undercut_mm);
-    }
+    const double r2 = sq(tip_radius_mm);
+    wp.part_tree.query_nearest_first(
+        [&](const Box& b) { return box_min_dist2(b.inflated(station_box_margin_mm), tip.q); },
+        [&] { return std::max(best, r2); },
+        [&](int seg) {
+          const std::size_t i0 = first_station[static_cast<std::size_t>(seg)];
+          const std::size_t i1 = std::min(st.size(), first_station[static_cast<std::size_t>(seg) + 1]);
+          for (std::size_t i = i0; i < i1; ++i) {
+            const double dq2 = (st[i].p - tip.q).squaredNorm();
+            if (dq2 < best || (dq2 == best && i < iq)) {
+              best = dq2;
+              iq = i;
+            }
+            if (dq2 <= r2) cs.max_undercut_mm = std::max(cs.max_undercut_mm, st[i].undercut_mm);
+          }
+        });
     Vec2 in_dir = tip.in_dir, out_dir = tip.out_dir;
     if (in_dir.norm() < 0.5 && !st.empty()) in_dir = stations.tangent_at(st[(iq + st.size() - 1) % st.size()].s_mm);
     if (out_dir.norm() < 0.5 && !st.empty()) out_dir = stations.tangent_at(st[iq].s_mm);

@@ -39,6 +39,25 @@ void WorkpieceSpec::validate() const {
         "workpiece: chord_tolerance_mm must be at most 0.1 mm (the stock itself is that thin), got {}",
         chord_tolerance_mm));
   if (blank && blank->segments.empty()) throw Error("workpiece: blank has no segments");
+  for (const geometry::Contour* c : {&part, blank ? &*blank : nullptr}) {
+    if (!c) continue;
+    const char* name = c == &part ? "part" : "blank";
+    const auto [lo, hi] = c->bounds();
+    if (!lo.allFinite() || !hi.allFinite())
+      throw Error(fmt::format("workpiece: the {} has a coordinate that is not a finite number", name));
+    const double size = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+    if (!(size <= max_workpiece_size_mm))
+      throw Error(fmt::format("workpiece: the {} is {:.0f} mm across, larger than the {:.0f} mm the removal "
+                              "engines measure to their tolerances (a 1e-10 mm perturbation must stay far "
+                              "above the rounding of coordinates local to the part)",
+                              name, size, max_workpiece_size_mm));
+    const double far = std::max({-lo.x(), -lo.y(), hi.x(), hi.y()});
+    if (!(far <= max_workpiece_coordinate_mm))
+      throw Error(fmt::format("workpiece: the {} reaches {:.0f} mm from the machine's origin, beyond the "
+                              "{:.0f} mm (2^20) within which wheel positions are rounded to less than the "
+                              "1e-9 mm to which the removal engines fit the path",
+                              name, far, max_workpiece_coordinate_mm));
+  }
   for (std::size_t i = 0; i < tips.size(); ++i) {
     const CornerTip& t = tips[i];
     if (!std::isfinite(t.q.x()) || !std::isfinite(t.q.y()))
@@ -133,6 +152,16 @@ Box segment_box(const Segment& s) {
   }
   return b;
 }
+
+/// Relative slack of Workpiece::in_part_ring's edge selection (the
+/// rounding of a crossing's abscissa is ~1e-16 of the coordinates).
+constexpr double ray_slack_rel = 1e-12;
+/// Margin (mm) of the tip candidates kept for a neighbourhood, far above
+/// the rounding of the distances that select them.
+constexpr double tip_search_margin_mm = 1e-6;
+/// Up to this many part segments within reach of the wheel are scanned for
+/// the nearest; more are searched in the part's tree.
+constexpr std::size_t near_scan_limit = 16;
 
 bool point_in_ring(const Ring& ring, const Vec2& p) {
   bool in = false;
@@ -249,9 +278,44 @@ Workpiece build_workpiece(const WorkpieceSpec& spec) {
   }
   if (!(wp.stock_area > 0.0)) throw Error("workpiece: the blank leaves no stock around the part");
   wp.tips = spec.tips;
+  std::vector<Box> boxes(wp.tips.size());
+  for (std::size_t i = 0; i < wp.tips.size(); ++i) boxes[i].add(wp.tips[i].q);
+  wp.tip_tree.build(boxes);
   for (const auto& s : wp.part.segments) wp.part_boxes.push_back(segment_box(s));
   wp.part_tree.build(wp.part_boxes);
   return wp;
+}
+
+bool Workpiece::in_part_ring(const Vec2& p) const {
+  const Ring& ring = part_ring;
+  if (ring.empty()) return false;
+  if (part_ring_tree.empty()) {
+    std::vector<Box> boxes(ring.size());
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      boxes[i].add(ring[i]);
+      boxes[i].add(ring[(i + ring.size() - 1) % ring.size()]);
+    }
+    part_ring_tree.build(boxes);
+  }
+  // an edge can flip the parity only if its y range holds p.y and it reaches
+  // p.x (the crossing's abscissa, rounded, lies within a few ulps of the
+  // edge's x range; the slack is far above that)
+  auto reaches = [&](const Box& b) {
+    return b.y0 <= p.y() && p.y() <= b.y1 &&
+           b.x1 + ray_slack_rel * (1.0 + std::abs(b.x1) + std::abs(p.x())) >= p.x();
+  };
+  bool in = false;
+  part_ring_tree.query(reaches, [&](int i) {
+    // the test of point_in_ring, on the same pair of vertices
+    const std::size_t k = static_cast<std::size_t>(i);
+    const Vec2& a = ring[k];
+    const Vec2& b = ring[(k + ring.size() - 1) % ring.size()];
+    if ((a.y() > p.y()) != (b.y() > p.y())) {
+      const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (x > p.x()) in = !in;
+    }
+  });
+  return in;
 }
 
 void CycleGeometry::fill(const Vec2& c, CycleMetrics& m) {
@@ -260,12 +324,15 @@ void CycleGeometry::fill(const Vec2& c, CycleMetrics& m) {
   m.nearest_tip = -1;
   m.tip_distance_mm = std::numeric_limits<double>::quiet_NaN();
   m.tip_clearance_mm = std::numeric_limits<double>::quiet_NaN();
+  constexpr double mu = 2.0;
+  if (!wp.tips.empty() && !((c - tip_ref_).norm() <= mu)) refresh_tips(c, mu);
   double best = 1e300;  // squared
-  for (std::size_t i = 0; i < wp.tips.size(); ++i) {
-    const double d2 = (c - wp.tips[i].q).squaredNorm();
+  tips_tested_ += static_cast<long>(tip_cand_.size());
+  for (const int i : tip_cand_) {
+    const double d2 = (c - wp.tips[static_cast<std::size_t>(i)].q).squaredNorm();
     if (d2 < best) {
       best = d2;
-      m.nearest_tip = static_cast<int>(i);
+      m.nearest_tip = i;
     }
   }
   if (m.nearest_tip >= 0) {
@@ -274,43 +341,83 @@ void CycleGeometry::fill(const Vec2& c, CycleMetrics& m) {
   }
   // overcut: distance to the exact part contour, from a candidate list kept
   // for the neighbourhood of a reference point
-  constexpr double mu = 2.0;
   if ((c - ref_).norm() > mu) {
     ref_ = c;
     reach_ = wp.R + 2.0 * mu;
     near_.clear();
     wp.part_tree.query([&](const Box& b) { return box_min_dist(b, c) <= reach_; },
                        [&](int i) { near_.push_back(i); });
+    if (near_.size() > near_scan_limit) {
+      // many short segments within reach (a part of many short moves):
+      // nearest points are searched in a tree of them
+      near_boxes_.resize(near_.size());
+      for (std::size_t k = 0; k < near_.size(); ++k)
+        near_boxes_[k] = wp.part_boxes[static_cast<std::size_t>(near_[k])];
+      near_tree_.build(near_boxes_);
+    }
   }
-  double d = 1e300;
-  for (int i : near_) d = std::min(d, wp.part.segments[static_cast<std::size_t>(i)].distance_to(c));
+  double d2 = 1e300;
+  nearest_near(c, d2);
+  const double d = near_.empty() ? 1e300 : std::sqrt(d2);
   m.overcut_mm = 0.0;
   if (d < wp.R) {
     m.overcut_mm = wp.R - d;
     if (inside_part(c, d)) m.overcut_mm = wp.R + d;
-  } else if (near_.empty() && point_in_ring(wp.part_ring, c)) {
+  } else if (near_.empty() && wp.in_part_ring(c)) {
     m.overcut_mm = wp.R + reach_ - mu;
   }
 }
 
+void CycleGeometry::refresh_tips(const Vec2& c, double mu) {
+  // The nearest tip to c, at distance d0: for any point within mu of c the
+  // nearest tip is at most d0 + mu from it, so within d0 + 2 mu of c.
+  const Workpiece& wp = *wp_;
+  tip_ref_ = c;
+  double best2 = std::numeric_limits<double>::infinity();
+  wp.tip_tree.query_nearest_first([&](const Box& b) { return box_min_dist2(b, c); }, [&] { return best2; },
+                                  [&](int i) {
+                                    ++tips_tested_;
+                                    const Vec2& q = wp.tips[static_cast<std::size_t>(i)].q;
+                                    best2 = std::min(best2, (c - q).squaredNorm());
+                                  });
+  const double reach = std::sqrt(best2) + 2.0 * mu + tip_search_margin_mm;
+  tip_cand_.clear();
+  wp.tip_tree.query([&](const Box& b) { return box_min_dist2(b, c) <= reach * reach; },
+                    [&](int i) { tip_cand_.push_back(i); });
+  // in tip order: of tips at the same distance the first is the nearest
+  std::sort(tip_cand_.begin(), tip_cand_.end());
+}
+
 Vec2 CycleGeometry::nearest_part_point(const Vec2& p) const {
-  double best = 1e300;
+  double d2 = 1e300;
+  return nearest_near(p, d2);
+}
+
+Vec2 CycleGeometry::nearest_near(const Vec2& p, double& best) const {
+  const Workpiece& wp = *wp_;
   Vec2 q(1e300, 1e300);
-  for (int i : near_) {
-    const Vec2 x = wp_->part.segments[static_cast<std::size_t>(i)].nearest_point(p);
+  auto consider = [&](int i) {
+    ++segments_tested_;
+    const Vec2 x = wp.part.segments[static_cast<std::size_t>(i)].nearest_point(p);
     const double d = (x - p).squaredNorm();
     if (d < best) {
       best = d;
       q = x;
     }
+  };
+  if (near_.size() <= near_scan_limit) {
+    for (int i : near_) consider(i);
+    return q;
   }
+  near_tree_.query_nearest_first([&](const Box& b) { return box_min_dist2(b, p); }, [&] { return best; },
+                                 [&](int k) { consider(near_[static_cast<std::size_t>(k)]); });
   return q;
 }
 
 bool CycleGeometry::inside_part(const Vec2& c, double dist) {
   // the wheel runs ~R_T from the part, so one ring test serves ~R_T of travel
   if ((c - side_ref_).norm() < side_radius_) return side_inside_;
-  side_inside_ = point_in_ring(wp_->part_ring, c);
+  side_inside_ = wp_->in_part_ring(c);
   side_ref_ = c;
   // the polygon is within the chord tolerance of the exact contour
   side_radius_ = dist - 2.0 * wp_->chord_mm;
@@ -340,11 +447,71 @@ geometry::Contour default_blank(const geometry::Contour& part, double stock_mm) 
   return detail::dilate_mitred(p, stock_mm);
 }
 
+namespace {
+geometry::Contour translated(geometry::Contour c, const Vec2& by) {
+  for (Segment& s : c.segments) {
+    s.start += by;
+    s.end += by;
+    if (s.is_arc()) s.center += by;
+  }
+  return c;
+}
+
+void translate(std::vector<Vec2>& ring, const Vec2& by) {
+  for (Vec2& p : ring) p += by;
+}
+
+/// An engine in the part's local frame: wheel centres in, positions out are
+/// translated by the frame's origin. c − origin rounds by at most half an
+/// ulp of the local coordinate (~1e-16 of the part's size), and not at all
+/// for a part far out compared with its size (Sterbenz: c within a factor 2
+/// of the origin), so the local engine sees the positions as given, with
+/// their own rounding and none of the distance's.
+class LocalFrameEngine final : public Engine {
+ public:
+  LocalFrameEngine(std::unique_ptr<Engine> local, const Vec2& origin) : local_(std::move(local)), origin_(origin) {}
+  CycleMetrics step(const Vec2& c, const Vec2& v, double dt_s) override {
+    return local_->step(c - origin_, v, dt_s);
+  }
+  FinalShape finish() override {
+    FinalShape fs = local_->finish();
+    for (DeviationSample& d : fs.deviation) d.p += origin_;
+    for (std::vector<Vec2>& r : fs.remaining_rings) translate(r, origin_);
+    translate(fs.part_polygon, origin_);
+    translate(fs.blank_polygon, origin_);
+    return fs;
+  }
+  EngineKind kind() const override { return local_->kind(); }
+
+ private:
+  std::unique_ptr<Engine> local_;
+  Vec2 origin_;
+};
+
+/// The origin of the part's local frame: the centre of its bounding box,
+/// rounded to whole millimetres.
+Vec2 local_origin(const geometry::Contour& part) {
+  const auto [lo, hi] = part.bounds();
+  return Vec2(std::round(0.5 * (lo.x() + hi.x())), std::round(0.5 * (lo.y() + hi.y())));
+}
+}  // namespace
+
 std::unique_ptr<Engine> make_engine(EngineKind kind, const WorkpieceSpec& spec) {
   try {
-    Workpiece wp = build_workpiece(spec);
-    if (kind == EngineKind::reference) return detail::make_reference_engine(std::move(wp));
-    return detail::make_fast_engine(std::move(wp));
+    spec.validate();
+    // the engines' tolerances are absolute (mm): they work in coordinates
+    // local to the part, so a part far from the machine's origin is ground
+    // exactly like the same part at the origin
+    const Vec2 origin = local_origin(spec.part);
+    WorkpieceSpec local = spec;
+    local.part = translated(spec.part, -origin);
+    if (spec.blank) local.blank = translated(*spec.blank, -origin);
+    for (CornerTip& t : local.tips) t.q -= origin;
+    Workpiece wp = build_workpiece(local);
+    wp.origin = origin;
+    std::unique_ptr<Engine> engine = kind == EngineKind::reference ? detail::make_reference_engine(std::move(wp))
+                                                                   : detail::make_fast_engine(std::move(wp));
+    return std::make_unique<LocalFrameEngine>(std::move(engine), origin);
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace glassgrind::sim {
@@ -15,6 +16,9 @@ namespace {
 constexpr double tip_contact_tolerance_mm = 1e-6;
 /// How many progress reports a run gives at most.
 constexpr std::size_t progress_steps = 200;
+/// Up to this many convex corners, every sample is tested against every tip
+/// for contact (cheaper than a grid of the tips).
+constexpr std::size_t few_corners = 16;
 
 std::vector<removal::CornerTip> tips_of(const planner::ToolPath& path) {
   std::vector<removal::CornerTip> tips;
@@ -31,41 +35,96 @@ std::vector<removal::CornerTip> tips_of(const planner::ToolPath& path) {
   return tips;
 }
 
-CornerRemoval corner_removal(const planner::ToolPath& path, const planner::CornerRecord& c,
-                             const Samples& s, const std::vector<removal::CycleMetrics>& m) {
-  CornerRemoval r;
-  r.corner = c.id - 1;
-  r.min_tip_clearance_mm = std::numeric_limits<double>::infinity();
+/// The removal statistics of the convex corners, each from the samples of
+/// its own moves, and the tip contact from a grid of the tips: a pass over
+/// every sample per corner made a part of many short moves (each joint a
+/// corner) quadratic.
+std::vector<CornerRemoval> corner_removals(const planner::ToolPath& path, const Samples& s,
+                                           const std::vector<removal::CycleMetrics>& m) {
+  std::vector<const planner::CornerRecord*> corners;
+  for (const auto& c : path.corners)
+    if (c.convexity == planner::Convexity::convex) corners.push_back(&c);
+  std::vector<CornerRemoval> out(corners.size());
+  if (corners.empty()) return out;
   const double rt = path.params.wheel.radius_mm;
-  int first = -1;
-  double best_c = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < s.size(); ++k) {
+  const std::size_t n = s.size();
+
+  // the samples of each move, in sample order
+  std::int32_t moves = 0;
+  for (std::size_t k = 0; k < n; ++k) moves = std::max(moves, s.move[k] + 1);
+  std::vector<std::size_t> move_begin(static_cast<std::size_t>(moves) + 1, 0), by_move(n);
+  for (std::size_t k = 0; k < n; ++k)
+    if (s.move[k] >= 0) ++move_begin[static_cast<std::size_t>(s.move[k]) + 1];
+  for (std::size_t i = 0; i < static_cast<std::size_t>(moves); ++i) move_begin[i + 1] += move_begin[i];
+  {
+    std::vector<std::size_t> fill(move_begin.begin(), move_begin.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+      if (s.move[k] >= 0) by_move[fill[static_cast<std::size_t>(s.move[k])]++] = k;
+  }
+
+  // contact with a tip anywhere on the path: every tip for every sample when
+  // there are few, else the tips in cells of twice the contact reach, so
+  // that a sample in contact with a tip lies in its cell or a neighbour
+  auto contact = [&](std::size_t k, std::size_t i) {
     const Vec2 p(s.x_mm[k], s.y_mm[k]);
-    const double clearance = (p - c.q).norm() - rt;
-    // contact with this tip anywhere on the path
-    if (k > 0 && clearance <= tip_contact_tolerance_mm)
-      r.tip_contact_length_mm += s.s_mm[k] - s.s_mm[k - 1];
-    if (s.move[k] < c.first_move || s.move[k] > c.last_move) continue;
-    if (first < 0) first = static_cast<int>(k);
-    r.max_h_eq_mm = std::max(r.max_h_eq_mm, m[k].h_eq_mm);
-    r.max_a_e_mm = std::max(r.max_a_e_mm, m[k].a_e_mm);
-    r.min_tip_clearance_mm = std::min(r.min_tip_clearance_mm, clearance);
-    r.removed_mm2 += m[k].removed_area_mm2;
-    const double dc = (p - c.c).norm();
-    if (dc < best_c) {
-      best_c = dc;
-      r.tip_clearance_at_c_mm = clearance;
+    if ((p - corners[i]->q).norm() - rt <= tip_contact_tolerance_mm)
+      out[i].tip_contact_length_mm += s.s_mm[k] - s.s_mm[k - 1];
+  };
+  if (corners.size() <= few_corners) {
+    for (std::size_t k = 1; k < n; ++k)
+      for (std::size_t i = 0; i < corners.size(); ++i) contact(k, i);
+  } else {
+    const double cell = 2.0 * (rt + tip_contact_tolerance_mm);
+    using Key = std::pair<std::int64_t, std::int64_t>;
+    auto key_of = [&](const Vec2& p) {
+      return Key{static_cast<std::int64_t>(std::floor(p.x() / cell)),
+                 static_cast<std::int64_t>(std::floor(p.y() / cell))};
+    };
+    std::vector<std::pair<Key, std::size_t>> grid;
+    for (std::size_t i = 0; i < corners.size(); ++i) grid.push_back({key_of(corners[i]->q), i});
+    std::sort(grid.begin(), grid.end());
+    for (std::size_t k = 1; k < n; ++k) {
+      const Vec2 p(s.x_mm[k], s.y_mm[k]);
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
+      const Key kp = key_of(p);
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        for (std::int64_t dy = -1; dy <= 1; ++dy) {
+          const Key key{kp.first + dx, kp.second + dy};
+          auto it = std::lower_bound(grid.begin(), grid.end(), std::pair<Key, std::size_t>{key, 0});
+          for (; it != grid.end() && it->first == key; ++it) contact(k, it->second);
+        }
     }
   }
-  if (first < 0) {
-    r.min_tip_clearance_mm = 0.0;
-    return r;
+
+  for (std::size_t ci = 0; ci < corners.size(); ++ci) {
+    const planner::CornerRecord& c = *corners[ci];
+    CornerRemoval& r = out[ci];
+    r.corner = c.id - 1;
+    r.min_tip_clearance_mm = std::numeric_limits<double>::infinity();
+    bool any = false;
+    const std::int32_t m0 = std::max(0, c.first_move), m1 = std::min(moves - 1, c.last_move);
+    for (std::int32_t mv = m0; mv <= m1; ++mv)
+      for (std::size_t i = move_begin[static_cast<std::size_t>(mv)]; i < move_begin[static_cast<std::size_t>(mv) + 1];
+           ++i) {
+        const std::size_t k = by_move[i];
+        const Vec2 p(s.x_mm[k], s.y_mm[k]);
+        const double clearance = (p - c.q).norm() - rt;
+        any = true;
+        r.max_h_eq_mm = std::max(r.max_h_eq_mm, m[k].h_eq_mm);
+        r.max_a_e_mm = std::max(r.max_a_e_mm, m[k].a_e_mm);
+        r.min_tip_clearance_mm = std::min(r.min_tip_clearance_mm, clearance);
+        r.removed_mm2 += m[k].removed_area_mm2;
+      }
+    if (!any) {
+      r.min_tip_clearance_mm = 0.0;
+      continue;
+    }
+    // A and E exactly: the path points themselves, not the nearest samples
+    r.tip_clearance_at_a_mm = (c.a - c.q).norm() - rt;
+    r.tip_clearance_at_e_mm = (c.e - c.q).norm() - rt;
+    r.tip_clearance_at_c_mm = (c.c - c.q).norm() - rt;
   }
-  // A and E exactly: the path points themselves, not the nearest samples
-  r.tip_clearance_at_a_mm = (c.a - c.q).norm() - rt;
-  r.tip_clearance_at_e_mm = (c.e - c.q).norm() - rt;
-  r.tip_clearance_at_c_mm = (c.c - c.q).norm() - rt;
-  return r;
+  return out;
 }
 }  // namespace
 
@@ -105,9 +164,7 @@ RunResult run(const planner::ToolPath& path, const RunOptions& options) {
   r.shape = engine->finish();
   r.wall_time_removal_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  for (const auto& c : path.corners)
-    if (c.convexity == planner::Convexity::convex)
-      r.corner_removal.push_back(corner_removal(path, c, s, r.metrics));
+  r.corner_removal = corner_removals(path, s, r.metrics);
   return r;
 }
 

@@ -146,3 +146,83 @@ TEST_CASE("a point query's clear radius holds the same answer", "[removal][inter
   }
   CHECK(with_radius > 1000);
 }
+
+namespace {
+/// What the fast engine examined on a regular polygon of n chords of ~π mm
+/// (circumradius n/2 mm, every vertex a convex tip), ground by a pivot pass
+/// (lines R_T out from the edges, arcs of radius R_T about the vertices) in
+/// steps of 0.3 mm, one full loop and 20 mm more.
+FastEngineWork chord_polygon_work(int n) {
+  constexpr double R_T = 75.0, step = 0.3;
+  const double rp = 0.5 * n;
+  auto vertex = [&](int i) { return Vec2(rp * geometry::unit(2.0 * pi * (i % n) / n)); };
+  removal::WorkpieceSpec spec;
+  for (int i = 0; i < n; ++i) spec.part.segments.push_back(Segment::line(vertex(i), vertex(i + 1)));
+  spec.stock_mm = 0.13;
+  spec.wheel_radius_mm = R_T;
+  // outward normal of edge i
+  auto normal = [&](int i) { return geometry::perp_right((vertex(i + 1) - vertex(i)).normalized()); };
+  for (int i = 0; i < n; ++i) {
+    const Vec2 in = (vertex(i) - vertex(i + n - 1)).normalized(), out = (vertex(i + 1) - vertex(i)).normalized();
+    spec.tips.push_back({i + 1, vertex(i), in, out, pi - 2.0 * pi / n});
+  }
+  // the pass: lead-in, then edge i and the arc about its end vertex, for
+  // a full loop plus 20 mm
+  std::vector<Segment> path = {Segment::line(vertex(0) + (R_T + 5.0) * normal(0), vertex(0) + R_T * normal(0))};
+  double length = 0.0;
+  for (int i = 0; length < 2.0 * pi * (rp + R_T) + 20.0; ++i) {
+    const Vec2 a = vertex(i), b = vertex(i + 1);
+    path.push_back(Segment::line(a + R_T * normal(i), b + R_T * normal(i)));
+    const Vec2 na = normal(i), nb = normal(i + 1);
+    path.push_back(Segment::arc(b, R_T, std::atan2(na.y(), na.x()), std::atan2(geometry::cross(na, nb), na.dot(nb))));
+    length += path[path.size() - 2].length_mm() + path.back().length_mm();
+  }
+  auto e = make_fast_engine(build_workpiece(spec));
+  double at = 0.0;
+  bool first = true;
+  for (const Segment& s : path) {
+    if (first) e->step(s.start, Vec2::Zero(), 1e-3);
+    first = false;
+    for (at += step; at <= s.length_mm(); at += step) e->step(s.point_at(at), Vec2::Zero(), 1e-3);
+    at -= step + s.length_mm();
+  }
+  return fast_engine_work(*e);
+}
+}  // namespace
+
+TEST_CASE("the fast engine's work per cycle does not grow with the number of moves",
+          "[removal][internals][scaling]") {
+  // The same local geometry (chords of π mm, a tip at every vertex) on 2,000
+  // and 20,000 moves: the candidates of a cycle are found from indexes, so
+  // what a cycle or a refresh examines stays the same while the path grows
+  // tenfold. Before, every refresh tested every closed piece of the path and
+  // every cycle every tip: ten times as much at 20,000 moves.
+  const FastEngineWork small = chord_polygon_work(2000), big = chord_polygon_work(20000);
+  auto per = [](long what, long per_what) { return static_cast<double>(what) / static_cast<double>(per_what); };
+  INFO("2,000 moves: " << small.cycles << " cycles, " << small.closed_pieces << " pieces");
+  INFO("20,000 moves: " << big.cycles << " cycles, " << big.closed_pieces << " pieces");
+  // the path did grow tenfold (in pieces a little less: at 20,000 moves an
+  // arc about a vertex is shorter than a step)
+  CHECK(per(big.cycles, small.cycles) > 9.0);
+  CHECK(per(big.closed_pieces, small.closed_pieces) > 5.0);
+  // per refresh and per cycle, the work did not
+  const double pieces_small = per(small.pieces_tested, small.refreshes);
+  const double pieces_big = per(big.pieces_tested, big.refreshes);
+  const double tips_small = per(small.tips_tested, small.cycles), tips_big = per(big.tips_tested, big.cycles);
+  const double ex_small = per(small.exclusions, small.cycles), ex_big = per(big.exclusions, big.cycles);
+  const double edges_small = per(small.stock_edges, small.cycles), edges_big = per(big.stock_edges, big.cycles);
+  const double seg_small = per(small.part_segments_tested, small.cycles),
+               seg_big = per(big.part_segments_tested, big.cycles);
+  INFO("pieces per refresh " << pieces_small << " / " << pieces_big << ", tips per cycle " << tips_small << " / "
+                             << tips_big << ", exclusions per cycle " << ex_small << " / " << ex_big
+                             << ", stock edges per cycle " << edges_small << " / " << edges_big
+                             << ", part segments per cycle " << seg_small << " / " << seg_big);
+  CHECK(pieces_big <= 1.5 * pieces_small);
+  CHECK(tips_big <= 1.5 * tips_small);
+  CHECK(ex_big <= 1.5 * ex_small);
+  CHECK(edges_big <= 1.5 * edges_small);
+  CHECK(seg_big <= 1.5 * seg_small);
+  // and it is small: a few dozen pieces near the wheel, not the whole path
+  CHECK(pieces_big < 200.0);
+  CHECK(tips_big < 20.0);
+}

@@ -122,9 +122,9 @@ double total_removed(const Run& r) {
   return s;
 }
 
-/// The four-arc corner of the paper (section 2.3, with NOTES.md's
-/// corrections) in its own frame: Q at the origin, the incoming edge on the x
-/// axis with the glass below, the wheel moving −x at A = (0, R_T).
+/// The four-arc corner of the paper (section 2.3, with the corrections in
+/// docs/paper.md, "Errata") in its own frame: Q at the origin, the incoming
+/// edge on the x axis with the glass below, the wheel moving −x at A = (0, R_T).
 struct FourArc {
   double phi, d, theta1, theta2, R, r;
   Vec2 A, B, C, D, E, O1, O2, O3;
@@ -306,7 +306,7 @@ TEST_CASE("the engines agree cycle by cycle on a pass with two pivot corners",
 
 TEST_CASE("the four-arc corner: tip clearance d at C, 0 at A and E, and the engines agree",
           "[removal][four_arc][agreement]") {
-  // the paper's check values (NOTES.md): φ = 29.3°, θ1 = 17.386°
+  // the paper's check values (docs/paper.md, "Check values"): φ = 29.3°, θ1 = 17.386°
   const FourArc fa(geometry::deg_to_rad(29.3), geometry::deg_to_rad(17.386));
   REQUIRE(fa.R == Approx(76.6165).margin(1e-4));
   REQUIRE(fa.r == Approx(74.5616).margin(1e-4));
@@ -496,6 +496,105 @@ TEST_CASE("a blank touching the part gives the same stock as one apart from it",
   }
 }
 
+namespace {
+/// The same pass with the part, its tips and every wheel centre shifted:
+/// the metrics cycle by cycle and the final shape must be those at the
+/// origin, to the rounding of the shifted positions (~1e-10 mm at 1e6 mm).
+void check_shifted(const WorkpieceSpec& spec, const PathBuilder& p, const Vec2& shift, EngineKind kind,
+                   std::size_t n) {
+  WorkpieceSpec far = spec;
+  for (Segment& s : far.part.segments) {
+    s.start += shift;
+    s.end += shift;
+    s.center += shift;
+  }
+  // the same part, not one rounded by the shift
+  for (std::size_t i = 0; i < spec.part.segments.size(); ++i)
+    REQUIRE(far.part.segments[i].end - shift == spec.part.segments[i].end);
+  for (CornerTip& t : far.tips) t.q += shift;
+  PathBuilder q = p;
+  for (Vec2& c : q.c) c += shift;
+  const Run a = run(kind, spec, p, n), b = run(kind, far, q, n);
+  REQUIRE(a.m.size() == b.m.size());
+  double worst_h_eq = 0.0, worst_area = 0.0, worst_clearance = 0.0;
+  int other_tip = 0;
+  for (std::size_t i = 0; i < a.m.size(); ++i) {
+    worst_h_eq = std::max(worst_h_eq, std::abs(a.m[i].h_eq_mm - b.m[i].h_eq_mm));
+    worst_area = std::max(worst_area, std::abs(a.m[i].removed_area_mm2 - b.m[i].removed_area_mm2));
+    worst_clearance = std::max(worst_clearance, std::abs(a.m[i].tip_clearance_mm - b.m[i].tip_clearance_mm));
+    other_tip += a.m[i].nearest_tip != b.m[i].nearest_tip;
+  }
+  CHECK(other_tip == 0);
+  CHECK(worst_h_eq <= 1e-6);
+  CHECK(worst_area <= 1e-9);
+  CHECK(worst_clearance <= 1e-6);
+  CHECK(total_removed(b) == Approx(total_removed(a)).epsilon(1e-9));
+  if (n < p.c.size()) return;  // no final shape of a slice
+  CHECK(b.shape.conservation_error_rel <= 1e-6);
+  CHECK(b.shape.remaining_mm2 == Approx(a.shape.remaining_mm2).margin(1e-9 * a.shape.initial_stock_mm2));
+  CHECK(b.shape.max_undercut_mm == Approx(a.shape.max_undercut_mm).margin(1e-6));
+  CHECK(b.shape.max_overcut_mm == Approx(a.shape.max_overcut_mm).margin(1e-6));
+  REQUIRE(b.shape.corners.size() == a.shape.corners.size());
+  for (std::size_t i = 0; i < a.shape.corners.size(); ++i) {
+    CHECK(b.shape.corners[i].angle_rad == Approx(a.shape.corners[i].angle_rad).margin(1e-9));
+    CHECK(b.shape.corners[i].stock_near_tip_mm2 == Approx(a.shape.corners[i].stock_near_tip_mm2).margin(1e-9));
+  }
+  // positions come back in the machine's frame
+  REQUIRE(b.shape.deviation.size() == a.shape.deviation.size());
+  CHECK((b.shape.deviation.back().p - a.shape.deviation.back().p - shift).norm() <= 1e-6);
+}
+}  // namespace
+
+TEST_CASE("a pass 1e6 mm from the origin gives the metrics of the same pass at the origin",
+          "[removal][coordinates]") {
+  // The engines work in coordinates local to the part: far out, the wheel
+  // positions only carry their own rounding. Before, the engines' absolute
+  // tolerances (a 1e-10 mm perturbation) met the rounding of the coordinates
+  // themselves, and results drifted with the distance from the origin (at
+  // 1e7 mm: 100 times slower, area conserved to 3e-4 only).
+  const Vec2 shift(1e6, -1e6);
+  SECTION("a pivot pass round a rectangle") {
+    const double w = 300, h = 200;
+    WorkpieceSpec spec = spec_for(rectangle(w, h));
+    spec.tips = rectangle_tips(w, h);
+    const PathBuilder p = pivot_pass(w, h, 0.06);
+    check_shifted(spec, p, shift, EngineKind::fast, p.c.size());
+    check_shifted(spec, p, shift, EngineKind::reference, 800);  // the reference is slow
+  }
+  SECTION("a pivot pass starting from rest") {
+    // steps of 5e-5 mm, 1e-4 mm, … as the wheel speeds up at 50 mm/s²: the
+    // cut of such a step is a sliver 1e-4 mm wide, where h_eq = ΔA / s is
+    // most sensitive to rounding
+    const double w = 300, h = 200;
+    WorkpieceSpec spec = spec_for(rectangle(w, h));
+    spec.tips = rectangle_tips(w, h);
+    PathBuilder p(0.06);
+    std::vector<Segment> chain = {Segment::line({w / 2, -R_T - 0.05}, {w / 2, -R_T}),
+                                  Segment::line({w / 2, -R_T}, {w, -R_T})};
+    double at = 0.0, s0 = 0.0;
+    for (const Segment& seg : chain) {
+      for (int k = static_cast<int>(p.c.size()); at <= s0 + seg.length_mm(); ++k) {
+        p.emit(seg.point_at(at - s0), seg.start_tangent());
+        at += std::min(0.06, 5e-5 * (k + 1));  // v = a t, at T_s = 1 ms
+      }
+      s0 += seg.length_mm();
+    }
+    check_shifted(spec, p, shift, EngineKind::fast, p.c.size());
+  }
+  SECTION("the paper's four-arc corner") {
+    const FourArc fa(geometry::deg_to_rad(29.3), geometry::deg_to_rad(17.386));
+    // the part's vertices on a 2^-20 mm grid, so that shifted they stay exact
+    auto snap = [](const Vec2& x) {
+      auto on_grid = [](double v) { return std::ldexp(std::round(std::ldexp(v, 20)), -20); };
+      return Vec2(on_grid(x.x()), on_grid(x.y()));
+    };
+    WorkpieceSpec spec = spec_for(polygon({{60, 0}, {0, 0}, snap(60 * fa.out_dir)}));
+    spec.tips = {{1, {0, 0}, {-1, 0}, fa.out_dir, 2 * fa.phi}};
+    const PathBuilder p = fa.path(0.1, 25, 25);
+    check_shifted(spec, p, shift, EngineKind::fast, p.c.size());
+  }
+}
+
 TEST_CASE("bad input is rejected with an error naming the parameter", "[removal][errors]") {
   WorkpieceSpec spec = spec_for(rectangle(100, 50));
   SECTION("wheel radius") {
@@ -523,6 +622,20 @@ TEST_CASE("bad input is rejected with an error naming the parameter", "[removal]
     spec.blank = polygon({{10, 10}, {90, 10}, {90, 40}, {10, 40}});
     REQUIRE_THROWS_WITH(make_engine(EngineKind::reference, spec),
                         Catch::Contains("does not contain the part: 2600.000000 mm²"));
+  }
+  SECTION("a part larger than the engines measure to their tolerances") {
+    spec.part = rectangle(2 * max_workpiece_size_mm, 50);
+    REQUIRE_THROWS_WITH(make_engine(EngineKind::fast, spec),
+                        Catch::Contains("the part is 200000 mm across") && Catch::Contains("100000 mm"));
+  }
+  SECTION("a part beyond the coordinates whose rounding the engines resolve") {
+    for (Segment& s : spec.part.segments) {
+      s.start += Vec2(1e7, 0);
+      s.end += Vec2(1e7, 0);
+    }
+    REQUIRE_THROWS_WITH(make_engine(EngineKind::fast, spec),
+                        Catch::Contains("the part reaches 10000100 mm from the machine's origin") &&
+                            Catch::Contains("1048576 mm"));
   }
   SECTION("an empty part") {
     spec.part.segments.clear();

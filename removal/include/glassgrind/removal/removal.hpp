@@ -16,6 +16,24 @@ using geometry::Vec2;
 /// Largest chord error allowed when arcs are turned into polygon edges (mm).
 inline constexpr double default_chord_tolerance_mm = 1e-4;
 
+/// Largest size (mm) of the part and its blank, in x and in y: 100 m. The
+/// engines work in coordinates local to the part (make_engine translates by
+/// the centre of the part's bounding box, rounded to whole millimetres), so
+/// where the part sits does not change the computation; its size does,
+/// because the engines' tolerances are absolute: coincident boundaries are
+/// told apart by a perturbation of 1e-10 mm, which must stay far above the
+/// rounding of the local coordinates (~1e-16 of them: 7e-12 mm at 50 m from
+/// the centre). make_engine refuses a larger workpiece.
+inline constexpr double max_workpiece_size_mm = 1e5;
+/// Largest magnitude (mm) of a coordinate of the part or its blank: 2^20 mm,
+/// just beyond the readers' 1e6 mm. The wheel positions the engines are fed
+/// carry the rounding of machine coordinates (1.2e-10 mm up to 2^20 mm, and
+/// twice that for every power of two beyond), and the engines fit the path's
+/// pieces to 1e-9 mm: beyond 2^20 mm the rounding breaks them into single
+/// steps, and a pass runs 9 times slower at 2e6 mm, 1000 times at 4e6 mm.
+/// make_engine refuses a workpiece further out.
+inline constexpr double max_workpiece_coordinate_mm = 1048576.0;
+
 /// A convex corner tip of the finished part, for tip clearance and the final
 /// corner analysis.
 struct CornerTip {
@@ -34,7 +52,9 @@ struct WorkpieceSpec {
   double wheel_radius_mm = 75.0;           ///< R_T
   double chord_tolerance_mm = default_chord_tolerance_mm;
   std::vector<CornerTip> tips;             ///< convex corner tips
-  /// Throws Error on a non-positive stock, radius or tolerance.
+  /// Throws Error on a non-positive stock, radius or tolerance, or a part
+  /// or blank larger than max_workpiece_size_mm, further out than
+  /// max_workpiece_coordinate_mm, or not finite.
   void validate() const;
 };
 
@@ -46,7 +66,7 @@ struct WorkpieceSpec {
 /// stock_mm.
 geometry::Contour default_blank(const geometry::Contour& part, double stock_mm);
 
-/// The depth metrics of one interpolation cycle (DESIGN.md, "Depth metrics").
+/// The depth metrics of one interpolation cycle (docs/design.md, "Depth metrics").
 struct CycleMetrics {
   double removed_area_mm2 = 0.0;  ///< ΔA_k
   double h_eq_mm = 0.0;           ///< ΔA_k / |c_k − c_(k−1)|, 0 when the wheel stands still
@@ -114,7 +134,9 @@ class Engine {
 };
 
 /// Creates an engine on a fresh workpiece. Throws Error if the spec is invalid
-/// or the blank does not contain the part.
+/// or the blank does not contain the part. The engine works in coordinates
+/// local to the part (see max_workpiece_size_mm): results are those of the
+/// same part at the origin, to the rounding of the wheel positions.
 std::unique_ptr<Engine> make_engine(EngineKind kind, const WorkpieceSpec& spec);
 
 }  // namespace glassgrind::removal
