@@ -5,7 +5,7 @@
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
 #
 #   SECONDS  run time per target (default 600)
-#   TARGET   gcode | dxf | scenario (default: all three)
+#   TARGET   gcode | dxf | scenario | report | discovery (default: all five)
 #
 # Environment:
 #   FUZZ_JOBS=2   run two targets at once, each under `nice -n 10`
@@ -16,7 +16,8 @@
 # corpus is not bloated; the working corpus is kept between runs. Every crash,
 # timeout (-timeout=5), out-of-memory (-rss_limit_mb=2048) or leak input is
 # copied into tests/fuzz/regressions/<target>/, where the planner tests
-# (test_fuzz_regressions.cpp) and test_app replay it. Inputs slower than 1 s
+# (test_fuzz_regressions.cpp) and test_app (test_cli_errors.cpp,
+# test_report_reader.cpp) replay it. Inputs slower than 1 s
 # are listed (-report_slow_units=1) and kept in build-fuzz/fuzz/<target>/.
 # The exit status is 1 if anything was found.
 set -euo pipefail
@@ -24,9 +25,12 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-600}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(gcode dxf scenario)
+[ ${#targets[@]} -gt 0 ] || targets=(gcode dxf scenario report discovery)
 for t in "${targets[@]}"; do
-  case "$t" in gcode|dxf|scenario) ;; *) echo "fuzz: unknown target '$t' (gcode, dxf, scenario)" >&2; exit 2 ;; esac
+  case "$t" in
+    gcode|dxf|scenario|report|discovery) ;;
+    *) echo "fuzz: unknown target '$t' (gcode, dxf, scenario, report, discovery)" >&2; exit 2 ;;
+  esac
 done
 [[ "$seconds" =~ ^[0-9]+$ ]] || { echo "fuzz: SECONDS must be a whole number, got '$seconds'" >&2; exit 2; }
 
@@ -65,7 +69,8 @@ fuzz_one() {
   cp -n "$regress"/* "$work/corpus/" 2>/dev/null || true
   rm -f "$work/artifacts"/*
   local rc=0
-  # scratch files (fuzz_scenario's) stay in the work folder, even after a crash
+  # scratch files and folders (fuzz_scenario's, fuzz_report's, fuzz_discovery's)
+  # stay in the work folder, even after a crash
   TMPDIR="$work/tmp" "${nice_cmd[@]}" "$build/tests/fuzz/fuzz_$t" "$work/corpus" \
     -dict="$root/tests/fuzz/$t.dict" \
     -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -report_slow_units=1 \

@@ -22,22 +22,112 @@ namespace {
 
 /// NaN and infinities have no JSON form: they become null.
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double get_num(const json& j, const char* key) {
-  const auto it = j.find(key);
-  if (it == j.end() || it->is_null()) return std::numeric_limits<double>::quiet_NaN();
-  return it->get<double>();
-}
 json point(const Vec2& p) { return json::array({p.x(), p.y()}); }
-Vec2 to_point(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
 json polygon(const std::vector<Vec2>& pts) {
   json a = json::array();
   for (const auto& p : pts) a.push_back(point(p));
   return a;
 }
-std::vector<Vec2> to_polygon(const json& j) {
+
+// ---- reading report.json ----------------------------------------------------
+
+/// One value of report.json being read, with its place in the document for
+/// messages ("runs.four-arc.corners.1.removal.max_h_eq_mm"). Every accessor
+/// checks the type (and, for indexes, the range) and throws Error naming
+/// report.json and that place: no nlohmann::json exception leaves the reader,
+/// and no index read from the file can point outside what the file holds.
+class Field {
+ public:
+  Field(const json& j, std::string path, const fs::path& file) : j_(&j), path_(std::move(path)), file_(&file) {}
+
+  const json& raw() const { return *j_; }
+
+  /// Throws Error "<path>: <what>" located in report.json.
+  [[noreturn]] void fail(std::string_view what) const {
+    throw Error(fmt::format("{}: {}", path_.empty() ? std::string("(top level)") : path_, what),
+                {file_->string(), 0, 0});
+  }
+
+  bool has(const std::string& key) const { return j_->is_object() && j_->contains(key); }
+
+  /// The member key of an object.
+  Field at(const std::string& key) const {
+    if (!j_->is_object()) fail(fmt::format("expected an object, found {}", type()));
+    const auto it = j_->find(key);
+    if (it == j_->end()) Field(*j_, child(key), *file_).fail("missing");
+    return {*it, child(key), *file_};
+  }
+
+  /// A number; null (the writer's form of NaN and the infinities) reads as NaN.
+  double number() const {
+    if (j_->is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!j_->is_number()) fail(fmt::format("expected a number, found {}", type()));
+    return j_->get<double>();
+  }
+  /// An integer in [lo, hi]; `what` says what it counts or indexes, for the message.
+  int integer(long long lo, long long hi, std::string_view what) const {
+    if (!j_->is_number()) fail(fmt::format("expected an integer, found {}", type()));
+    const double v = j_->get<double>();
+    if (std::floor(v) != v) fail(fmt::format("expected an integer, found {}", j_->dump()));
+    if (!(v >= static_cast<double>(lo) && v <= static_cast<double>(hi)))
+      fail(fmt::format("{} is out of range: {} must lie in [{}, {}]", j_->dump(), what, lo, hi));
+    return static_cast<int>(v);
+  }
+  bool boolean() const {
+    if (!j_->is_boolean()) fail(fmt::format("expected true or false, found {}", type()));
+    return j_->get<bool>();
+  }
+  std::string string() const {
+    if (!j_->is_string()) fail(fmt::format("expected a string, found {}", type()));
+    return j_->get<std::string>();
+  }
+  /// The elements of an array, each with its index in its path.
+  std::vector<Field> elements() const {
+    if (!j_->is_array()) fail(fmt::format("expected an array, found {}", type()));
+    std::vector<Field> out;
+    out.reserve(j_->size());
+    for (std::size_t i = 0; i < j_->size(); ++i) out.emplace_back((*j_)[i], child(std::to_string(i)), *file_);
+    return out;
+  }
+  /// The members of an object, in key order.
+  std::vector<std::pair<std::string, Field>> members() const {
+    if (!j_->is_object()) fail(fmt::format("expected an object, found {}", type()));
+    std::vector<std::pair<std::string, Field>> out;
+    for (auto it = j_->begin(); it != j_->end(); ++it) out.emplace_back(it.key(), Field(*it, child(it.key()), *file_));
+    return out;
+  }
+
+ private:
+  std::string type() const {
+    const std::string t = j_->type_name();
+    return (t == "array" || t == "object") ? "an " + t : t == "null" ? t : "a " + t;
+  }
+  std::string child(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  const json* j_;
+  std::string path_;
+  const fs::path* file_;
+};
+
+/// A count of elements as an int (the indexes into them are ints).
+int count_of(const Field& f, std::size_t n) {
+  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max())) f.fail("too many elements");
+  return static_cast<int>(n);
+}
+
+Vec2 to_point(const Field& f) {
+  const std::vector<Field> xy = f.elements();
+  if (xy.size() != 2) f.fail(fmt::format("expected a point [x, y], found {} numbers", xy.size()));
+  return {xy[0].number(), xy[1].number()};
+}
+std::vector<Vec2> to_polygon(const Field& f) {
   std::vector<Vec2> pts;
-  for (const auto& p : j) pts.push_back(to_point(p));
+  for (const Field& p : f.elements()) pts.push_back(to_point(p));
   return pts;
+}
+/// An optional number: NaN if absent or null.
+double get_num(const Field& f, const char* key) {
+  return f.has(key) ? f.at(key).number() : std::numeric_limits<double>::quiet_NaN();
 }
 
 bool is_edge_phase(planner::Phase p) {
@@ -55,11 +145,15 @@ json segment_json(const geometry::Segment& s) {
   return j;
 }
 
-geometry::Segment to_segment(const json& j) {
+geometry::Segment to_segment(const Field& j) {
   geometry::Segment s;
-  if (j.at("kind") == "arc") {
-    s = geometry::Segment::arc(to_point(j.at("center")), j.at("radius_mm"), j.at("start_angle_rad"),
-                               j.at("sweep_rad"));
+  const Field kind = j.at("kind");
+  const std::string k = kind.string();
+  if (k == "arc") {
+    s = geometry::Segment::arc(to_point(j.at("center")), j.at("radius_mm").number(),
+                               j.at("start_angle_rad").number(), j.at("sweep_rad").number());
+  } else if (k != "line") {
+    kind.fail(fmt::format("unknown segment kind '{}' (expected line or arc)", k));
   }
   s.start = to_point(j.at("start"));
   s.end = to_point(j.at("end"));
@@ -86,33 +180,24 @@ json params_json(const planner::PlanParams& p) {
             {"fallback_theta1_fraction", p.planner.fallback_theta1_fraction}}}};
 }
 
-planner::PlanParams to_params(const json& j) {
-  planner::PlanParams p;
-  p.wheel.radius_mm = j.at("wheel").at("radius_mm");
-  p.process.depth_mm = j.at("process").at("depth_mm");
-  p.process.glass_thickness_mm = j.at("process").at("glass_thickness_mm");
-  const json& m = j.at("machine");
-  p.machine.v_max_mm_per_s = geometry::mm_per_min_to_mm_per_s(m.at("v_max_mm_per_min").get<double>());
-  p.machine.accel_x_mm_per_s2 = m.at("accel_x_mm_per_s2");
-  p.machine.accel_y_mm_per_s2 = m.at("accel_y_mm_per_s2");
-  p.machine.jerk_limit_mm_per_s3 = m.at("jerk_limit_mm_per_s3");
-  p.machine.period_s = m.at("period_s");
-  const json& pl = j.at("planner");
-  p.planner.strategy = planner::parse_strategy(pl.at("strategy").get<std::string>());
-  p.planner.accel_model = planner::parse_accel_model(pl.at("accel_model").get<std::string>());
-  p.planner.aux_line_mm = pl.at("aux_line_mm");
-  p.planner.tangent_tolerance_rad = pl.at("tangent_tolerance_rad");
-  p.planner.pivot_min_turn_rad = pl.at("pivot_min_turn_rad");
-  p.planner.lead_in_mm = pl.at("lead_in_mm");
-  p.planner.fallback_theta1_fraction = pl.at("fallback_theta1_fraction");
-  return p;
+template <class Enum, std::size_t N>
+bool find_enum(std::string_view text, const Enum (&values)[N], Enum& out) {
+  using planner::to_string;
+  using sim::to_string;
+  for (Enum e : values)
+    if (to_string(e) == text) {
+      out = e;
+      return true;
+    }
+  return false;
 }
 
 template <class Enum, std::size_t N>
-Enum parse_enum(const std::string& text, const Enum (&values)[N], const char* what) {
-  for (Enum e : values)
-    if (planner::to_string(e) == text) return e;
-  throw Error(fmt::format("report.json: unknown {} '{}'", what, text));
+Enum parse_enum(const Field& f, const Enum (&values)[N], const char* what) {
+  const std::string text = f.string();
+  Enum e{};
+  if (!find_enum(text, values, e)) f.fail(fmt::format("unknown {} '{}'", what, text));
+  return e;
 }
 
 constexpr planner::MoveRole all_roles[] = {
@@ -129,6 +214,38 @@ constexpr planner::JointKind all_kinds[] = {planner::JointKind::line_line, plann
                                             planner::JointKind::arc_line, planner::JointKind::arc_arc};
 constexpr planner::Strategy all_strategies[] = {planner::Strategy::four_arc, planner::Strategy::pivot,
                                                 planner::Strategy::extend};
+constexpr planner::AccelModel all_accel_models[] = {planner::AccelModel::paper, planner::AccelModel::axis};
+constexpr sim::Quantity all_quantities[] = {sim::Quantity::speed, sim::Quantity::accel, sim::Quantity::jerk};
+
+planner::PlanParams to_params(const Field& j) {
+  planner::PlanParams p;
+  p.wheel.radius_mm = j.at("wheel").at("radius_mm").number();
+  const Field pr = j.at("process");
+  p.process.depth_mm = pr.at("depth_mm").number();
+  p.process.glass_thickness_mm = pr.at("glass_thickness_mm").number();
+  const Field m = j.at("machine");
+  p.machine.v_max_mm_per_s = geometry::mm_per_min_to_mm_per_s(m.at("v_max_mm_per_min").number());
+  p.machine.accel_x_mm_per_s2 = m.at("accel_x_mm_per_s2").number();
+  p.machine.accel_y_mm_per_s2 = m.at("accel_y_mm_per_s2").number();
+  p.machine.jerk_limit_mm_per_s3 = m.at("jerk_limit_mm_per_s3").number();
+  p.machine.period_s = m.at("period_s").number();
+  const Field pl = j.at("planner");
+  p.planner.strategy = parse_enum(pl.at("strategy"), all_strategies, "strategy");
+  p.planner.accel_model = parse_enum(pl.at("accel_model"), all_accel_models, "acceleration model");
+  p.planner.aux_line_mm = pl.at("aux_line_mm").number();
+  p.planner.tangent_tolerance_rad = pl.at("tangent_tolerance_rad").number();
+  p.planner.pivot_min_turn_rad = pl.at("pivot_min_turn_rad").number();
+  p.planner.lead_in_mm = pl.at("lead_in_mm").number();
+  p.planner.fallback_theta1_fraction = pl.at("fallback_theta1_fraction").number();
+  // the pages divide by the period, scale by the wheel radius, ...: the same
+  // ranges as the planner's
+  try {
+    p.validate();
+  } catch (const Error& e) {
+    j.fail(e.message());
+  }
+  return p;
+}
 
 json move_json(const planner::Move& m) {
   const auto& f = m.profile;
@@ -145,26 +262,27 @@ json move_json(const planner::Move& m) {
             {"t_accel_s", f.t_accel_s}, {"t_cruise_s", f.t_cruise_s}, {"t_decel_s", f.t_decel_s}}}};
 }
 
-planner::Move to_move(const json& j) {
+/// A move; n_corners and n_segments bound its indexes (corner, source_segment).
+planner::Move to_move(const Field& j, int n_corners, int n_segments) {
   planner::Move m;
   m.seg = to_segment(j.at("segment"));
-  m.role = parse_enum(j.at("role").get<std::string>(), all_roles, "move role");
-  m.corner = j.at("corner");
-  m.source_segment = j.at("source_segment");
+  m.role = parse_enum(j.at("role"), all_roles, "move role");
+  m.corner = j.at("corner").integer(-1, n_corners - 1, "a corner index (-1: none)");
+  m.source_segment = j.at("source_segment").integer(-1, n_segments - 1, "an index into part.segments (-1: none)");
   m.v_limit_mm_per_s = get_num(j, "v_limit_mm_per_s");
-  m.stop_at_end = j.at("stop_at_end");
-  const json& f = j.at("profile");
+  m.stop_at_end = j.at("stop_at_end").boolean();
+  const Field f = j.at("profile");
   auto& p = m.profile;
-  p.v_entry_mm_per_s = f.at("v_entry_mm_per_s");
-  p.v_peak_mm_per_s = f.at("v_peak_mm_per_s");
-  p.v_exit_mm_per_s = f.at("v_exit_mm_per_s");
-  p.accel_mm_per_s2 = f.at("accel_mm_per_s2");
-  p.s_accel_mm = f.at("s_accel_mm");
-  p.s_cruise_mm = f.at("s_cruise_mm");
-  p.s_decel_mm = f.at("s_decel_mm");
-  p.t_accel_s = f.at("t_accel_s");
-  p.t_cruise_s = f.at("t_cruise_s");
-  p.t_decel_s = f.at("t_decel_s");
+  p.v_entry_mm_per_s = f.at("v_entry_mm_per_s").number();
+  p.v_peak_mm_per_s = f.at("v_peak_mm_per_s").number();
+  p.v_exit_mm_per_s = f.at("v_exit_mm_per_s").number();
+  p.accel_mm_per_s2 = f.at("accel_mm_per_s2").number();
+  p.s_accel_mm = f.at("s_accel_mm").number();
+  p.s_cruise_mm = f.at("s_cruise_mm").number();
+  p.s_decel_mm = f.at("s_decel_mm").number();
+  p.t_accel_s = f.at("t_accel_s").number();
+  p.t_cruise_s = f.at("t_cruise_s").number();
+  p.t_decel_s = f.at("t_decel_s").number();
   return m;
 }
 
@@ -228,33 +346,39 @@ json corner_json(const planner::CornerRecord& c, const sim::CornerKinematics* k,
   return j;
 }
 
-planner::CornerRecord to_corner(const json& j) {
+/// A corner; its id is 1..n_corners, its move indexes are below n_moves.
+planner::CornerRecord to_corner(const Field& j, int n_corners, int n_moves) {
   planner::CornerRecord c;
-  c.id = j.at("id");
-  c.convexity = parse_enum(j.at("convexity").get<std::string>(), all_convexities, "convexity");
-  c.kind = parse_enum(j.at("kind").get<std::string>(), all_kinds, "joint kind");
-  c.strategy = parse_enum(j.at("strategy").get<std::string>(), all_strategies, "strategy");
-  c.phi_rad = geometry::deg_to_rad(j.at("phi_deg").get<double>());
-  c.turn_rad = geometry::deg_to_rad(j.at("turn_deg").get<double>());
-  c.d_mm = j.at("d_mm");
-  c.theta1_rad = geometry::deg_to_rad(j.at("theta1_deg").get<double>());
-  c.theta2_rad = geometry::deg_to_rad(j.at("theta2_deg").get<double>());
-  c.big_r_mm = j.at("R_mm");
-  c.small_r_mm = j.at("r_mm");
-  c.v_c1_mm_per_s = geometry::mm_per_min_to_mm_per_s(j.at("v_c1_mm_per_min").get<double>());
-  c.v_c2_mm_per_s = geometry::mm_per_min_to_mm_per_s(j.at("v_c2_mm_per_min").get<double>());
-  c.v_trans_mm_per_s = geometry::mm_per_min_to_mm_per_s(j.at("v_trans_mm_per_min").get<double>());
-  c.v_approach_mm_per_s = geometry::mm_per_min_to_mm_per_s(j.at("v_approach_mm_per_min").get<double>());
-  c.length_ab_mm = j.at("length_ab_mm");
-  c.length_bc_mm = j.at("length_bc_mm");
-  c.length_cd_mm = j.at("length_cd_mm");
-  c.length_de_mm = j.at("length_de_mm");
-  c.fallback = j.at("fallback");
-  c.note = j.at("note");
-  c.first_move = j.at("first_move");
-  c.last_move = j.at("last_move");
-  c.joint_move = j.at("joint_move");
-  const json& p = j.at("points");
+  c.id = j.at("id").integer(1, n_corners, "a corner number (1 to the number of corners)");
+  c.convexity = parse_enum(j.at("convexity"), all_convexities, "convexity");
+  c.kind = parse_enum(j.at("kind"), all_kinds, "joint kind");
+  c.strategy = parse_enum(j.at("strategy"), all_strategies, "strategy");
+  c.phi_rad = geometry::deg_to_rad(j.at("phi_deg").number());
+  c.turn_rad = geometry::deg_to_rad(j.at("turn_deg").number());
+  c.d_mm = j.at("d_mm").number();
+  c.theta1_rad = geometry::deg_to_rad(j.at("theta1_deg").number());
+  c.theta2_rad = geometry::deg_to_rad(j.at("theta2_deg").number());
+  c.big_r_mm = j.at("R_mm").number();
+  c.small_r_mm = j.at("r_mm").number();
+  c.v_c1_mm_per_s = geometry::mm_per_min_to_mm_per_s(j.at("v_c1_mm_per_min").number());
+  c.v_c2_mm_per_s = geometry::mm_per_min_to_mm_per_s(j.at("v_c2_mm_per_min").number());
+  c.v_trans_mm_per_s = geometry::mm_per_min_to_mm_per_s(j.at("v_trans_mm_per_min").number());
+  c.v_approach_mm_per_s = geometry::mm_per_min_to_mm_per_s(j.at("v_approach_mm_per_min").number());
+  c.length_ab_mm = j.at("length_ab_mm").number();
+  c.length_bc_mm = j.at("length_bc_mm").number();
+  c.length_cd_mm = j.at("length_cd_mm").number();
+  c.length_de_mm = j.at("length_de_mm").number();
+  c.fallback = j.at("fallback").boolean();
+  c.note = j.at("note").string();
+  const char* move_index = "a move index (-1: none)";
+  c.first_move = j.at("first_move").integer(-1, n_moves - 1, move_index);
+  c.last_move = j.at("last_move").integer(-1, n_moves - 1, move_index);
+  c.joint_move = j.at("joint_move").integer(-1, n_moves - 1, move_index);
+  // the transition is moves first_move..last_move, or none (concave corners)
+  if ((c.first_move < 0) != (c.last_move < 0) || c.last_move < c.first_move)
+    j.fail(fmt::format("first_move {} and last_move {} are no range of moves (both -1, or first_move <= last_move)",
+                       c.first_move, c.last_move));
+  const Field p = j.at("points");
   c.q = to_point(p.at("Q"));
   c.q2 = to_point(p.at("Q2"));
   c.a = to_point(p.at("A"));
@@ -500,17 +624,32 @@ double parse_double(std::string_view f, const fs::path& file, int line, int col)
   return v;
 }
 
+/// An integer field in [lo, hi]; `what` names it for the message.
+int parse_int(std::string_view f, const fs::path& file, int line, int col, long long lo, long long hi,
+              std::string_view what) {
+  long long v = 0;
+  const auto [p, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
+  if (f.empty() || ec != std::errc() || p != f.data() + f.size())
+    throw Error(fmt::format("{}: not an integer: '{}'", what, f), {file.string(), line, col});
+  if (v < lo || v > hi)
+    throw Error(fmt::format("{} {} is out of range: it must lie in [{}, {}] for this report", what, v, lo, hi),
+                {file.string(), line, col});
+  return static_cast<int>(v);
+}
+
 template <class Row>
 void read_csv(const fs::path& file, const char* header, int columns, Row row) {
   const std::string text = read_file(file);
   std::vector<std::string_view> f;
   int line_no = 0;
   std::size_t pos = 0;
+  if (text.empty()) throw Error("empty file: expected the CSV header", {file.string(), 1, 1});
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
     std::string_view line(text.data() + pos, end - pos);
     pos = end + 1;
+    if (line_no == std::numeric_limits<int>::max()) throw Error("too many lines", {file.string(), line_no, 1});
     ++line_no;
     if (line_no == 1) {
       if (line != header) throw Error("unexpected CSV header", {file.string(), 1, 1});
@@ -524,179 +663,233 @@ void read_csv(const fs::path& file, const char* header, int columns, Row row) {
   }
 }
 
+/// The name of a CSV file of the report: a plain file name in the report
+/// folder (no folder part, no way out of the folder), ending in .csv.
+std::string csv_file_name(const Field& f) {
+  const std::string name = f.string();
+  const bool plain = !name.empty() && name != "." && name != ".." &&
+                     name.find_first_of(std::string_view("/\0", 2)) == std::string::npos;
+  if (!plain || name.size() < 5 || name.compare(name.size() - 4, 4, ".csv") != 0)
+    f.fail(fmt::format("'{}' is not the name of a .csv file in the report folder", name));
+  return name;
+}
+
+/// One run of report.json (runs.<name>) and its CSV files.
+sim::RunResult read_run(const Field& rj, const fs::path& dir) {
+  sim::RunResult r;
+  const Field path = rj.at("path");
+  r.path.params = to_params(path.at("params"));
+  r.path.part_ccw = path.at("part_ccw").boolean();
+  const Field part = rj.at("part");
+  r.path.part.source = part.at("source").string();
+  const std::vector<Field> segments = part.at("segments").elements();
+  const std::vector<Field> moves = path.at("moves").elements();
+  const auto corners = rj.at("corners").members();
+  const int n_segments = count_of(part, segments.size());
+  const int n_moves = count_of(path, moves.size());
+  const int n_corners = count_of(rj, corners.size());
+  for (const Field& seg : segments) r.path.part.segments.push_back(to_segment(seg));
+  for (const Field& m : moves) r.path.moves.push_back(to_move(m, n_corners, n_segments));
+  // Corners are filed under their number: ids 1..n, each once.
+  int n_convex = 0;
+  for (const auto& [key, c] : corners) {
+    planner::CornerRecord rec = to_corner(c, n_corners, n_moves);
+    if (key != std::to_string(rec.id))
+      c.at("id").fail(fmt::format("corner {} is filed under the key '{}'", rec.id, key));
+    const int idx = rec.id - 1;
+    n_convex += rec.convexity == planner::Convexity::convex ? 1 : 0;
+    r.path.corners.push_back(std::move(rec));
+    // corner summaries back into their structs
+    if (c.has("kinematics")) {
+      const Field k = c.at("kinematics");
+      sim::CornerKinematics ck;
+      ck.corner = idx;
+      ck.t_start_s = k.at("t_start_s").number();
+      ck.t_end_s = k.at("t_end_s").number();
+      ck.duration_s = k.at("duration_s").number();
+      ck.min_speed_mm_per_s = geometry::mm_per_min_to_mm_per_s(k.at("min_speed_mm_per_min").number());
+      ck.peak_accel_x_mm_per_s2 = k.at("peak_accel_x_mm_per_s2").number();
+      ck.peak_accel_y_mm_per_s2 = k.at("peak_accel_y_mm_per_s2").number();
+      ck.peak_jerk_x_mm_per_s3 = k.at("peak_jerk_x_mm_per_s3").number();
+      ck.peak_jerk_y_mm_per_s3 = k.at("peak_jerk_y_mm_per_s3").number();
+      r.kinematics.corners.push_back(ck);
+    }
+    if (c.has("removal")) {
+      const Field m = c.at("removal");
+      sim::CornerRemoval cr;
+      cr.corner = idx;
+      cr.max_h_eq_mm = m.at("max_h_eq_mm").number();
+      cr.max_a_e_mm = m.at("max_a_e_mm").number();
+      cr.min_tip_clearance_mm = get_num(m, "min_tip_clearance_mm");
+      cr.tip_clearance_at_a_mm = m.at("tip_clearance_at_a_mm").number();
+      cr.tip_clearance_at_c_mm = m.at("tip_clearance_at_c_mm").number();
+      cr.tip_clearance_at_e_mm = m.at("tip_clearance_at_e_mm").number();
+      cr.tip_contact_length_mm = m.at("tip_contact_length_mm").number();
+      cr.removed_mm2 = m.at("removed_mm2").number();
+      r.corner_removal.push_back(cr);
+    }
+    if (c.has("shape")) {
+      const Field m = c.at("shape");
+      removal::CornerShape cs;
+      cs.id = idx + 1;
+      cs.stock_near_tip_mm2 = m.at("stock_near_tip_mm2").number();
+      cs.angle_rad = geometry::deg_to_rad(get_num(m, "angle_deg"));
+      cs.design_angle_rad = geometry::deg_to_rad(m.at("design_angle_deg").number());
+      cs.angle_error_rad = geometry::deg_to_rad(get_num(m, "angle_error_deg"));
+      cs.max_undercut_mm = m.at("max_undercut_mm").number();
+      r.shape.corners.push_back(cs);
+    }
+  }
+  std::sort(r.path.corners.begin(), r.path.corners.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  auto by_corner = [](const auto& a, const auto& b) { return a.corner < b.corner; };
+  std::sort(r.kinematics.corners.begin(), r.kinematics.corners.end(), by_corner);
+  std::sort(r.corner_removal.begin(), r.corner_removal.end(), by_corner);
+  std::sort(r.shape.corners.begin(), r.shape.corners.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+
+  const Field sm = rj.at("summary");
+  const Field kj = rj.at("kinematics");
+  r.kinematics.cycle_time_s = sm.at("cycle_time_s").number();
+  r.kinematics.path_length_mm = sm.at("path_length_mm").number();
+  r.kinematics.peak_speed_x_mm_per_s = kj.at("peak_speed_x_mm_per_s").number();
+  r.kinematics.peak_speed_y_mm_per_s = kj.at("peak_speed_y_mm_per_s").number();
+  r.kinematics.peak_accel_x_mm_per_s2 = kj.at("peak_accel_x_mm_per_s2").number();
+  r.kinematics.peak_accel_y_mm_per_s2 = kj.at("peak_accel_y_mm_per_s2").number();
+  r.kinematics.peak_accel_x_fd_mm_per_s2 = kj.at("peak_accel_x_fd_mm_per_s2").number();
+  r.kinematics.peak_accel_y_fd_mm_per_s2 = kj.at("peak_accel_y_fd_mm_per_s2").number();
+  r.kinematics.peak_jerk_x_mm_per_s3 = kj.at("peak_jerk_x_mm_per_s3").number();
+  r.kinematics.peak_jerk_y_mm_per_s3 = kj.at("peak_jerk_y_mm_per_s3").number();
+  r.kinematics.peak_jerk_x_fd_mm_per_s3 = kj.at("peak_jerk_x_fd_mm_per_s3").number();
+  r.kinematics.peak_jerk_y_fd_mm_per_s3 = kj.at("peak_jerk_y_fd_mm_per_s3").number();
+  for (const Field& v : kj.at("violations").elements()) {
+    sim::Violation x;
+    x.quantity = parse_enum(v.at("quantity"), all_quantities, "quantity");
+    const Field axis = v.at("axis");
+    const std::string a = axis.string();
+    if (a != "x" && a != "y") axis.fail(fmt::format("unknown axis '{}' (expected x or y)", a));
+    x.axis = a[0];
+    x.finite_difference = v.at("finite_difference").boolean();
+    x.t_start_s = v.at("t_start_s").number();
+    x.t_end_s = v.at("t_end_s").number();
+    x.t_peak_s = v.at("t_peak_s").number();
+    x.peak_value = v.at("peak").number();
+    x.limit = v.at("limit").number();
+    const Field corner = v.at("corner");
+    x.corner = corner.raw().is_null() ? -1 : corner.integer(1, n_corners, "a corner number (or null)") - 1;
+    x.phase = parse_enum(v.at("phase"), all_phases, "phase");
+    x.role = parse_enum(v.at("role"), all_roles, "move role");
+    r.kinematics.violations.push_back(x);
+  }
+  r.shape.initial_stock_mm2 = sm.at("initial_stock_mm2").number();
+  r.shape.removed_mm2 = sm.at("removed_mm2").number();
+  r.shape.remaining_mm2 = sm.at("remaining_stock_mm2").number();
+  r.shape.conservation_error_rel = sm.at("conservation_error_rel").number();
+  r.shape.max_undercut_mm = sm.at("max_undercut_mm").number();
+  r.shape.max_overcut_mm = sm.at("max_deviation_overcut_mm").number();
+  const Field shape = rj.at("shape");
+  r.shape.part_polygon = to_polygon(shape.at("part_polygon"));
+  r.shape.blank_polygon = to_polygon(shape.at("blank_polygon"));
+  for (const Field& ring : shape.at("remaining_rings").elements()) r.shape.remaining_rings.push_back(to_polygon(ring));
+  const bool with_removal = sm.at("removal").boolean();
+
+  const Field files = rj.at("files");
+  const fs::path sf = dir / csv_file_name(files.at("samples"));
+  const fs::path df = dir / csv_file_name(files.at("deviation"));
+  auto& s = r.samples;
+  read_csv(sf, samples_header, samples_columns, [&](const std::vector<std::string_view>& f, int ln) {
+    auto d = [&](int c) { return parse_double(f[static_cast<std::size_t>(c)], sf, ln, c + 1); };
+    s.t_s.push_back(d(0));
+    s.s_mm.push_back(d(1));
+    s.x_mm.push_back(d(2));
+    s.y_mm.push_back(d(3));
+    s.speed_mm_per_s.push_back(d(4));
+    s.vx_mm_per_s.push_back(d(5));
+    s.vy_mm_per_s.push_back(d(6));
+    s.ax_mm_per_s2.push_back(d(7));
+    s.ay_mm_per_s2.push_back(d(8));
+    s.jx_mm_per_s3.push_back(d(9));
+    s.jy_mm_per_s3.push_back(d(10));
+    s.vx_fd_mm_per_s.push_back(d(11));
+    s.vy_fd_mm_per_s.push_back(d(12));
+    s.ax_fd_mm_per_s2.push_back(d(13));
+    s.ay_fd_mm_per_s2.push_back(d(14));
+    s.jx_fd_mm_per_s3.push_back(d(15));
+    s.jy_fd_mm_per_s3.push_back(d(16));
+    s.move.push_back(parse_int(f[17], sf, ln, 18, 0, n_moves - 1, "move"));
+    s.corner.push_back(parse_int(f[18], sf, ln, 19, 0, n_corners, "corner (1-based, 0 = none)") - 1);
+    planner::Phase phase{};
+    if (!find_enum(f[19], all_phases, phase))
+      throw Error(fmt::format("unknown phase '{}'", f[19]), {sf.string(), ln, 20});
+    s.phase.push_back(phase);
+    if (with_removal) {
+      removal::CycleMetrics m;
+      m.removed_area_mm2 = d(20);
+      m.h_eq_mm = d(21);
+      m.a_e_mm = d(24);
+      m.contact_arc_mm = d(25);
+      m.tip_distance_mm = d(26);
+      m.tip_clearance_mm = d(27);
+      // an index into the convex corner tips; empty with the other metrics
+      m.nearest_tip = f[28].empty() ? -1 : parse_int(f[28], sf, ln, 29, -1, n_convex - 1, "nearest_tip");
+      m.overcut_mm = d(29);
+      r.metrics.push_back(m);
+    }
+  });
+  read_csv(df, deviation_header, 5, [&](const std::vector<std::string_view>& f, int ln) {
+    auto d = [&](int c) { return parse_double(f[static_cast<std::size_t>(c)], df, ln, c + 1); };
+    removal::DeviationSample x;
+    x.s_mm = d(0);
+    x.p = Vec2(d(1), d(2));
+    x.undercut_mm = d(3);
+    x.overcut_mm = d(4);
+    r.shape.deviation.push_back(x);
+  });
+  return r;
+}
+
 }  // namespace
 
 LoadedReport load_report(const fs::path& dir) {
   const fs::path jf = dir / "report.json";
+  const SourceLocation where{jf.string(), 0, 0};
   LoadedReport out;
   try {
     out.json = json::parse(read_file(jf));
-  } catch (const json::parse_error& e) {
-    throw Error(fmt::format("report.json is not valid JSON: {}", e.what()), {jf.string(), 0, 0});
+  } catch (const json::exception& e) {
+    throw Error(fmt::format("report.json is not valid JSON: {}", e.what()), where);
   }
-  if (out.json.value("schema", "") != report_schema_name)
-    throw Error(fmt::format("not a glassgrind report (schema is not '{}')", report_schema_name), {jf.string(), 0, 0});
-  if (out.json.value("schema_version", 0) != report_schema_version)
-    throw Error(fmt::format("report schema version {} is not supported (this build reads version {})",
-                            out.json.value("schema_version", 0), report_schema_version),
-                {jf.string(), 0, 0});
   try {
-    for (const auto& name_j : out.json.at("strategies")) {
-      const std::string name = name_j.get<std::string>();
-      const json& rj = out.json.at("runs").at(name);
+    const json& j = out.json;
+    if (!j.is_object())
+      throw Error(fmt::format("report.json must hold a JSON object, found {}", j.type_name()), where);
+    const auto schema = j.find("schema");
+    if (schema == j.end() || !schema->is_string() || schema->get<std::string>() != report_schema_name)
+      throw Error(fmt::format("not a glassgrind report (schema is not '{}')", report_schema_name), where);
+    const auto version = j.find("schema_version");
+    if (version == j.end() || !version->is_number_integer() || *version != report_schema_version)
+      throw Error(fmt::format("report schema version {} is not supported (this build reads version {})",
+                              version == j.end() ? std::string("(none)") : version->dump(), report_schema_version),
+                  where);
+    const Field doc(j, "", jf);
+    // what render takes from the document itself
+    if (doc.has("scenario")) (void)doc.at("scenario").string();
+    if (doc.has("expectations"))
+      for (const Field& e : doc.at("expectations").elements()) {
+        (void)e.at("metric").string();
+        (void)e.at("expected").string();
+        (void)e.at("actual").string();
+        (void)e.at("pass").boolean();
+      }
+    const Field runs = doc.at("runs");
+    for (const Field& name_f : doc.at("strategies").elements()) {
       NamedRun nr;
-      nr.name = name;
-      sim::RunResult& r = nr.result;
-      r.path.params = to_params(rj.at("path").at("params"));
-      r.path.part_ccw = rj.at("path").at("part_ccw");
-      for (const auto& m : rj.at("path").at("moves")) r.path.moves.push_back(to_move(m));
-      for (const auto& [id, c] : rj.at("corners").items()) r.path.corners.push_back(to_corner(c));
-      std::sort(r.path.corners.begin(), r.path.corners.end(),
-                [](const auto& a, const auto& b) { return a.id < b.id; });
-      r.path.part.source = rj.at("part").at("source");
-      for (const auto& seg : rj.at("part").at("segments")) r.path.part.segments.push_back(to_segment(seg));
-      // corner summaries back into their structs
-      for (const auto& [id, c] : rj.at("corners").items()) {
-        const int idx = c.at("id").get<int>() - 1;
-        if (c.contains("kinematics")) {
-          const json& k = c["kinematics"];
-          sim::CornerKinematics ck;
-          ck.corner = idx;
-          ck.t_start_s = k.at("t_start_s");
-          ck.t_end_s = k.at("t_end_s");
-          ck.duration_s = k.at("duration_s");
-          ck.min_speed_mm_per_s = geometry::mm_per_min_to_mm_per_s(k.at("min_speed_mm_per_min").get<double>());
-          ck.peak_accel_x_mm_per_s2 = k.at("peak_accel_x_mm_per_s2");
-          ck.peak_accel_y_mm_per_s2 = k.at("peak_accel_y_mm_per_s2");
-          ck.peak_jerk_x_mm_per_s3 = k.at("peak_jerk_x_mm_per_s3");
-          ck.peak_jerk_y_mm_per_s3 = k.at("peak_jerk_y_mm_per_s3");
-          r.kinematics.corners.push_back(ck);
-        }
-        if (c.contains("removal")) {
-          const json& m = c["removal"];
-          sim::CornerRemoval cr;
-          cr.corner = idx;
-          cr.max_h_eq_mm = m.at("max_h_eq_mm");
-          cr.max_a_e_mm = m.at("max_a_e_mm");
-          cr.min_tip_clearance_mm = get_num(m, "min_tip_clearance_mm");
-          cr.tip_clearance_at_a_mm = m.at("tip_clearance_at_a_mm");
-          cr.tip_clearance_at_c_mm = m.at("tip_clearance_at_c_mm");
-          cr.tip_clearance_at_e_mm = m.at("tip_clearance_at_e_mm");
-          cr.tip_contact_length_mm = m.at("tip_contact_length_mm");
-          cr.removed_mm2 = m.at("removed_mm2");
-          r.corner_removal.push_back(cr);
-        }
-        if (c.contains("shape")) {
-          const json& m = c["shape"];
-          removal::CornerShape cs;
-          cs.id = idx + 1;
-          cs.stock_near_tip_mm2 = m.at("stock_near_tip_mm2");
-          cs.angle_rad = geometry::deg_to_rad(get_num(m, "angle_deg"));
-          cs.design_angle_rad = geometry::deg_to_rad(m.at("design_angle_deg").get<double>());
-          cs.angle_error_rad = geometry::deg_to_rad(get_num(m, "angle_error_deg"));
-          cs.max_undercut_mm = m.at("max_undercut_mm");
-          r.shape.corners.push_back(cs);
-        }
-      }
-      auto by_corner = [](const auto& a, const auto& b) { return a.corner < b.corner; };
-      std::sort(r.kinematics.corners.begin(), r.kinematics.corners.end(), by_corner);
-      std::sort(r.corner_removal.begin(), r.corner_removal.end(), by_corner);
-      std::sort(r.shape.corners.begin(), r.shape.corners.end(),
-                [](const auto& a, const auto& b) { return a.id < b.id; });
-      const json& sm = rj.at("summary");
-      const json& kj = rj.at("kinematics");
-      r.kinematics.cycle_time_s = sm.at("cycle_time_s");
-      r.kinematics.path_length_mm = sm.at("path_length_mm");
-      r.kinematics.peak_speed_x_mm_per_s = kj.at("peak_speed_x_mm_per_s");
-      r.kinematics.peak_speed_y_mm_per_s = kj.at("peak_speed_y_mm_per_s");
-      r.kinematics.peak_accel_x_mm_per_s2 = kj.at("peak_accel_x_mm_per_s2");
-      r.kinematics.peak_accel_y_mm_per_s2 = kj.at("peak_accel_y_mm_per_s2");
-      r.kinematics.peak_accel_x_fd_mm_per_s2 = kj.at("peak_accel_x_fd_mm_per_s2");
-      r.kinematics.peak_accel_y_fd_mm_per_s2 = kj.at("peak_accel_y_fd_mm_per_s2");
-      r.kinematics.peak_jerk_x_mm_per_s3 = kj.at("peak_jerk_x_mm_per_s3");
-      r.kinematics.peak_jerk_y_mm_per_s3 = kj.at("peak_jerk_y_mm_per_s3");
-      r.kinematics.peak_jerk_x_fd_mm_per_s3 = kj.at("peak_jerk_x_fd_mm_per_s3");
-      r.kinematics.peak_jerk_y_fd_mm_per_s3 = kj.at("peak_jerk_y_fd_mm_per_s3");
-      for (const auto& v : kj.at("violations")) {
-        sim::Violation x;
-        const std::string q = v.at("quantity");
-        x.quantity = q == "speed" ? sim::Quantity::speed : q == "jerk" ? sim::Quantity::jerk : sim::Quantity::accel;
-        x.axis = v.at("axis").get<std::string>().at(0);
-        x.finite_difference = v.at("finite_difference");
-        x.t_start_s = v.at("t_start_s");
-        x.t_end_s = v.at("t_end_s");
-        x.t_peak_s = v.at("t_peak_s");
-        x.peak_value = v.at("peak");
-        x.limit = v.at("limit");
-        x.corner = v.at("corner").is_null() ? -1 : v.at("corner").get<int>() - 1;
-        x.phase = parse_enum(v.at("phase").get<std::string>(), all_phases, "phase");
-        x.role = parse_enum(v.at("role").get<std::string>(), all_roles, "move role");
-        r.kinematics.violations.push_back(x);
-      }
-      r.shape.initial_stock_mm2 = sm.at("initial_stock_mm2");
-      r.shape.removed_mm2 = sm.at("removed_mm2");
-      r.shape.remaining_mm2 = sm.at("remaining_stock_mm2");
-      r.shape.conservation_error_rel = sm.at("conservation_error_rel");
-      r.shape.max_undercut_mm = sm.at("max_undercut_mm");
-      r.shape.max_overcut_mm = sm.at("max_deviation_overcut_mm");
-      const json& shape = rj.at("shape");
-      r.shape.part_polygon = to_polygon(shape.at("part_polygon"));
-      r.shape.blank_polygon = to_polygon(shape.at("blank_polygon"));
-      for (const auto& ring : shape.at("remaining_rings")) r.shape.remaining_rings.push_back(to_polygon(ring));
-      const bool with_removal = sm.at("removal");
-
-      const fs::path sf = dir / rj.at("files").at("samples").get<std::string>();
-      auto& s = r.samples;
-      read_csv(sf, samples_header, samples_columns, [&](const std::vector<std::string_view>& f, int ln) {
-        auto d = [&](int c) { return parse_double(f[static_cast<std::size_t>(c)], sf, ln, c + 1); };
-        s.t_s.push_back(d(0));
-        s.s_mm.push_back(d(1));
-        s.x_mm.push_back(d(2));
-        s.y_mm.push_back(d(3));
-        s.speed_mm_per_s.push_back(d(4));
-        s.vx_mm_per_s.push_back(d(5));
-        s.vy_mm_per_s.push_back(d(6));
-        s.ax_mm_per_s2.push_back(d(7));
-        s.ay_mm_per_s2.push_back(d(8));
-        s.jx_mm_per_s3.push_back(d(9));
-        s.jy_mm_per_s3.push_back(d(10));
-        s.vx_fd_mm_per_s.push_back(d(11));
-        s.vy_fd_mm_per_s.push_back(d(12));
-        s.ax_fd_mm_per_s2.push_back(d(13));
-        s.ay_fd_mm_per_s2.push_back(d(14));
-        s.jx_fd_mm_per_s3.push_back(d(15));
-        s.jy_fd_mm_per_s3.push_back(d(16));
-        s.move.push_back(static_cast<std::int32_t>(d(17)));
-        s.corner.push_back(static_cast<std::int32_t>(d(18)) - 1);
-        s.phase.push_back(parse_enum(std::string(f[19]), all_phases, "phase"));
-        if (with_removal) {
-          removal::CycleMetrics m;
-          m.removed_area_mm2 = d(20);
-          m.h_eq_mm = d(21);
-          m.a_e_mm = d(24);
-          m.contact_arc_mm = d(25);
-          m.tip_distance_mm = d(26);
-          m.tip_clearance_mm = d(27);
-          m.nearest_tip = static_cast<int>(d(28));
-          m.overcut_mm = d(29);
-          r.metrics.push_back(m);
-        }
-      });
-      const fs::path df = dir / rj.at("files").at("deviation").get<std::string>();
-      read_csv(df, deviation_header, 5, [&](const std::vector<std::string_view>& f, int ln) {
-        auto d = [&](int c) { return parse_double(f[static_cast<std::size_t>(c)], df, ln, c + 1); };
-        removal::DeviationSample x;
-        x.s_mm = d(0);
-        x.p = Vec2(d(1), d(2));
-        x.undercut_mm = d(3);
-        x.overcut_mm = d(4);
-        r.shape.deviation.push_back(x);
-      });
+      nr.name = name_f.string();
+      nr.result = read_run(runs.at(nr.name), dir);
       out.runs.push_back(std::move(nr));
     }
   } catch (const json::exception& e) {
+    // not expected: every access above checks its type first
     throw Error(fmt::format("report.json does not follow schema version {}: {}", report_schema_version, e.what()),
-                {jf.string(), 0, 0});
+                where);
   }
   return out;
 }

@@ -552,8 +552,10 @@ std::vector<fs::path> find_scenarios(const fs::path& path) {
   auto add = [&](const fs::path& dir) {
     std::error_code e;
     const fs::path f = dir / "scenario.toml";
-    // anything there (a FIFO, a dangling link) is listed: loading it says what is wrong
-    if (fs::exists(fs::symlink_status(f, e))) out.push_back(f);
+    // anything there (a FIFO, a dangling link, an unreadable folder's entry)
+    // is listed: loading it says what is wrong
+    const fs::file_status st = fs::symlink_status(f, e);
+    if (fs::exists(st) || (e && e != std::errc::no_such_file_or_directory)) out.push_back(f);
   };
   add(path);
   fs::directory_iterator it(path, ec), end;

@@ -1,5 +1,6 @@
 # libFuzzer targets (GLASSGRIND_FUZZ=ON, clang only): fuzz_gcode, fuzz_dxf,
-# fuzz_scenario. Run them with scripts/fuzz.sh; see tests/fuzz/README.md.
+# fuzz_scenario, fuzz_report, fuzz_discovery. Run them with scripts/fuzz.sh;
+# see tests/fuzz/README.md.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "GLASSGRIND_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
 endif()
@@ -28,14 +29,25 @@ target_link_libraries(fuzz_gcode PRIVATE glassgrind::planner)
 glassgrind_fuzz_target(fuzz_dxf fuzz_dxf.cpp)
 target_link_libraries(fuzz_dxf PRIVATE glassgrind::planner)
 
-# The app library links sim, removal and render; only the scenario loader is
-# needed, so it is compiled in directly. removal's headers give EngineKind.
-glassgrind_fuzz_target(fuzz_scenario fuzz_scenario.cpp "${PROJECT_SOURCE_DIR}/app/src/scenario.cpp")
-target_include_directories(fuzz_scenario PRIVATE
-  "${PROJECT_SOURCE_DIR}/app/include" "${PROJECT_SOURCE_DIR}/removal/include")
+# The app library links sim, removal and render; only the scenario loader (and
+# read_file, which it calls, in files.cpp) is needed, so it is compiled in
+# directly. removal's headers give EngineKind.
+set(app_src "${PROJECT_SOURCE_DIR}/app/src")
 get_target_property(toml_includes tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
-target_include_directories(fuzz_scenario SYSTEM PRIVATE ${toml_includes})
-target_compile_definitions(fuzz_scenario PRIVATE TOML_HEADER_ONLY=1)
-target_link_libraries(fuzz_scenario PRIVATE glassgrind::planner)
+foreach(name fuzz_scenario fuzz_discovery)
+  glassgrind_fuzz_target(${name} ${name}.cpp "${app_src}/scenario.cpp" "${app_src}/files.cpp")
+  target_include_directories(${name} PRIVATE
+    "${PROJECT_SOURCE_DIR}/app/include" "${PROJECT_SOURCE_DIR}/removal/include")
+  target_include_directories(${name} SYSTEM PRIVATE ${toml_includes})
+  target_compile_definitions(${name} PRIVATE TOML_HEADER_ONLY=1)
+  target_link_libraries(${name} PRIVATE glassgrind::planner)
+endforeach()
 
-add_custom_target(fuzz_all DEPENDS fuzz_gcode fuzz_dxf fuzz_scenario)
+# The report reader (report.cpp, with read_file from files.cpp) is compiled in
+# and instrumented with nlohmann-json; sim and removal (uninstrumented) give
+# the types it fills and the names it writes.
+glassgrind_fuzz_target(fuzz_report fuzz_report.cpp "${app_src}/report.cpp" "${app_src}/files.cpp")
+target_include_directories(fuzz_report PRIVATE "${PROJECT_SOURCE_DIR}/app/include")
+target_link_libraries(fuzz_report PRIVATE glassgrind::sim nlohmann_json::nlohmann_json)
+
+add_custom_target(fuzz_all DEPENDS fuzz_gcode fuzz_dxf fuzz_scenario fuzz_report fuzz_discovery)

@@ -5,7 +5,7 @@
 //
 // Its finding, toml++ 3.3 reaching __builtin_unreachable on some non-ASCII
 // input (regressions/scenario/crash-1b989a74...), is refused by load_scenario
-// itself now (refuse_toml_unicode_trap in app/src/scenario.cpp).
+// itself now (refuse_toml_traps in app/src/scenario.cpp).
 #include <glassgrind/app/scenario.hpp>
 #include <glassgrind/geometry/error.hpp>
 
