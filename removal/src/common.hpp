@@ -202,6 +202,15 @@ struct Sweep {
   std::vector<Ring> polygons(double fine_chord_mm, const Box& focus) const;
 };
 
+/// Deepest level a BoxTree node may have (index.cpp stops splitting there;
+/// median splits reach it only past 2^60 items).
+inline constexpr int box_tree_max_depth = 60;
+/// Entries of a BoxTree traversal stack: a depth-first walk holds at most
+/// one pending sibling per level, so box_tree_max_depth + 2 would do; the
+/// margin costs nothing.
+inline constexpr int box_tree_stack_size = 128;
+static_assert(box_tree_stack_size >= box_tree_max_depth + 2);
+
 /// A static bounding-volume tree over boxes.
 class BoxTree {
  public:
@@ -211,7 +220,7 @@ class BoxTree {
   template <class Accept, class Fn>
   void query(Accept&& accept, Fn&& fn) const {
     if (nodes_.empty()) return;
-    int stack[128];
+    int stack[box_tree_stack_size];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
@@ -222,7 +231,7 @@ class BoxTree {
           const int item = items_[static_cast<std::size_t>(i)];
           if (accept(boxes_[static_cast<std::size_t>(item)])) fn(item);
         }
-      } else if (top + 2 <= 128) {
+      } else if (top + 2 <= box_tree_stack_size) {
         stack[top++] = n.left;
         stack[top++] = n.right;
       }
@@ -235,7 +244,7 @@ class BoxTree {
   template <class Lower, class Bound, class Fn>
   void query_nearest_first(Lower&& lower, Bound&& bound, Fn&& fn) const {
     if (nodes_.empty()) return;
-    int stack[128];
+    int stack[box_tree_stack_size];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
@@ -246,7 +255,7 @@ class BoxTree {
           const int item = items_[static_cast<std::size_t>(i)];
           if (lower(boxes_[static_cast<std::size_t>(item)]) <= bound()) fn(item);
         }
-      } else if (top + 2 <= 128) {
+      } else if (top + 2 <= box_tree_stack_size) {
         const bool left_first = lower(nodes_[static_cast<std::size_t>(n.left)].box) <=
                                 lower(nodes_[static_cast<std::size_t>(n.right)].box);
         stack[top++] = left_first ? n.right : n.left;  // popped second

@@ -29,7 +29,7 @@ int BoxTree::build_node(int begin, int end, int depth) {
     cb.add(centres_[static_cast<std::size_t>(items_[static_cast<std::size_t>(i)])]);
   }
   nodes_[static_cast<std::size_t>(id)].box = b;
-  if (end - begin <= 2 || depth >= 60) {
+  if (end - begin <= 2 || depth >= box_tree_max_depth) {
     nodes_[static_cast<std::size_t>(id)].begin = begin;
     nodes_[static_cast<std::size_t>(id)].end = end;
     return id;

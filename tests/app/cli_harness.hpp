@@ -85,6 +85,7 @@ struct RunOptions {
   double timeout_s = 60.0;           ///< longest a run may take before it counts as a hang
   long file_size_limit_bytes = -1;   ///< RLIMIT_FSIZE (SIGXFSZ ignored: writes fail with EFBIG)
   bool as_nobody = false;            ///< drop to uid/gid 65534 when run as root
+  fs::path binary;                   ///< another copy of the binary (default: binary_path())
   /// Called with the child's pid once it runs (e.g. to send it a signal).
   std::function<void(pid_t)> while_running;
 };
@@ -92,7 +93,7 @@ struct RunOptions {
 /// Runs the binary with args in cwd; stdout and stderr go to files in capture.
 inline Outcome run_binary(const fs::path& cwd, const std::vector<std::string>& args, const fs::path& capture,
                           const RunOptions& o = {}) {
-  std::vector<std::string> words{binary_path().string()};
+  std::vector<std::string> words{(o.binary.empty() ? binary_path() : o.binary).string()};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& w : words) argv.push_back(w.data());

@@ -161,6 +161,11 @@ TEST_CASE("simulate -o replaces only an empty folder or an earlier report", "[ap
     fs::permissions(s.dir / "sc", fs::perms::all);
     RunOptions o;
     o.as_nobody = true;  // root writes anywhere
+    // a copy nobody may run: the build tree may lie in a folder only root can enter
+    o.binary = s.dir / "glassgrind";
+    fs::copy_file(binary_path(), o.binary);
+    fs::permissions(o.binary, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                  fs::perms::others_read | fs::perms::others_exec);
     const Run r = run(s, {"simulate", "sc/scenario.toml", "-o", "ro/nested/out", "-q"}, o);
     require_refused(r, "Permission denied");
     CHECK_THAT(r.r.err, !Contains("No such file"));
