@@ -24,6 +24,17 @@ namespace glassgrind::app {
 
 namespace fs = std::filesystem;
 
+void to_json(nlohmann::json& j, const CheckRow& r) {
+  j = {{"metric", r.metric}, {"expected", r.expected}, {"actual", r.actual}, {"pass", r.pass}};
+}
+
+void from_json(const nlohmann::json& j, CheckRow& r) {
+  r.metric = j.at("metric").get<std::string>();
+  r.expected = j.at("expected").get<std::string>();
+  r.actual = j.at("actual").get<std::string>();
+  r.pass = j.at("pass").get<bool>();
+}
+
 bool ScenarioCheck::pass() const {
   return error.empty() && std::all_of(rows.begin(), rows.end(), [](const CheckRow& r) { return r.pass; });
 }
@@ -222,9 +233,7 @@ std::string junit_xml(const std::vector<ScenarioCheck>& checks) {
 namespace {
 
 nlohmann::json to_json(const ScenarioCheck& c) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (const auto& r : c.rows)
-    rows.push_back({{"metric", r.metric}, {"expected", r.expected}, {"actual", r.actual}, {"pass", r.pass}});
+  const nlohmann::json rows = c.rows;
   nlohmann::json inputs = nlohmann::json::array();
   for (const auto& f : c.inputs) inputs.push_back(f.string());
   return {{"name", c.name}, {"file", c.file.string()}, {"rows", rows},     {"error", c.error},
@@ -235,9 +244,7 @@ ScenarioCheck from_json(const nlohmann::json& j) {
   ScenarioCheck c;
   c.name = j.at("name").get<std::string>();
   c.file = j.at("file").get<std::string>();
-  for (const auto& r : j.at("rows"))
-    c.rows.push_back({r.at("metric").get<std::string>(), r.at("expected").get<std::string>(),
-                      r.at("actual").get<std::string>(), r.at("pass").get<bool>()});
+  c.rows = j.at("rows").get<std::vector<CheckRow>>();
   c.error = j.at("error").get<std::string>();
   c.skipped = j.at("skipped").get<bool>();
   for (const auto& f : j.at("inputs")) c.inputs.emplace_back(f.get<std::string>());

@@ -187,9 +187,7 @@ void write_report(const ScenarioResult& result, const fs::path& dir, bool pages,
   StagedDir staged(dir, report_folder_kind());
   const fs::path& out = staged.path();
   nlohmann::json doc = result.report;
-  doc["expectations"] = nlohmann::json::array();
-  for (const auto& r : rows)
-    doc["expectations"].push_back({{"metric", r.metric}, {"expected", r.expected}, {"actual", r.actual}, {"pass", r.pass}});
+  doc["expectations"] = rows;
   write_file_atomic(out / "report.json", doc.dump(2) + "\n");
   for (std::size_t i = 0; i < result.runs.size(); ++i) {
     const auto& r = result.runs[i];
@@ -235,10 +233,8 @@ void render_report_dir(const fs::path& report_dir, const fs::path& out_dir) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw Error(fmt::format("cannot create {}: {}", out_dir.string(), ec.message()));
-  std::vector<CheckRow> rows;
-  if (rep.json.contains("expectations"))
-    for (const auto& e : rep.json["expectations"])
-      rows.push_back({e.at("metric"), e.at("expected"), e.at("actual"), e.at("pass")});
+  std::vector<CheckRow> rows;  // load_report has checked their fields
+  if (rep.json.contains("expectations")) rows = rep.json["expectations"].get<std::vector<CheckRow>>();
   write_pages(rep.runs, rep.json.value("scenario", std::string()), rows, out_dir);
 }
 

@@ -19,6 +19,11 @@ struct CheckRow {
   bool pass = false;
 };
 
+/// A row as report.json's "expectations" and check's child results hold it.
+void to_json(nlohmann::json& j, const CheckRow& row);
+/// Throws nlohmann::json's exceptions on a missing field or a wrong type.
+void from_json(const nlohmann::json& j, CheckRow& row);
+
 /// The outcome of one scenario.
 struct ScenarioCheck {
   std::string name;
