@@ -5,6 +5,7 @@
 // naming the file (and, in report.json, the JSON path of the field); the
 // report and discovery fuzz regressions and seeds are replayed with the fuzz
 // targets' own code (tests/fuzz/feed_report.hpp, feed_discovery.hpp).
+#include "../fuzz/replay.hpp"
 #include "../fuzz/feed_discovery.hpp"
 #include "../fuzz/feed_report.hpp"
 
@@ -31,6 +32,8 @@
 
 using namespace glassgrind;
 namespace fs = std::filesystem;
+using glassgrind::fuzz::fuzz_dir;
+using glassgrind::fuzz::replay;
 using nlohmann::json;
 using Catch::Matchers::Contains;
 
@@ -379,39 +382,9 @@ TEST_CASE("glassgrind render on a malformed report exits with 1 and names report
 
 namespace {
 
-const fs::path fuzz_dir = fs::path(GLASSGRIND_SOURCE_DIR) / "tests" / "fuzz";
 
-/// One input may take at most this long (s): the fuzzers stop at 5 s under
-/// the sanitizers; this leaves room for a loaded CI machine.
-constexpr double max_seconds_per_input = 30.0;
 
-std::vector<fs::path> files_in(const fs::path& dir) {
-  std::vector<fs::path> out;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().filename().string().front() != '.') out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
-template <class Feed>
-void replay(const std::string& target, Feed feed) {
-  const auto corpus = files_in(fuzz_dir / "corpus" / target);
-  const auto regressions = files_in(fuzz_dir / "regressions" / target);
-  // an empty folder must not pass: the seed corpus is always there
-  REQUIRE(corpus.size() >= 5);
-  std::vector<fs::path> all = regressions;
-  all.insert(all.end(), corpus.begin(), corpus.end());
-  for (const fs::path& f : all) {
-    INFO(f.string());
-    const std::string text = slurp(f);
-    const auto t0 = std::chrono::steady_clock::now();
-    REQUIRE_NOTHROW(feed(text));
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    CHECK(secs < max_seconds_per_input);
-  }
-}
 
 }  // namespace
 

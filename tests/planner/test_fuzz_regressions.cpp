@@ -4,6 +4,7 @@
 // planner, with the fuzz targets' own code (tests/fuzz/feed.hpp): every input
 // must be read (and planned) or refused with glassgrind::Error; any other
 // exception, a crash or a hang is a regression.
+#include "../fuzz/replay.hpp"
 #include "../fuzz/feed.hpp"
 
 #include <catch2/catch.hpp>
@@ -18,51 +19,7 @@
 
 using namespace glassgrind;
 namespace fs = std::filesystem;
-
-namespace {
-
-const fs::path fuzz_dir = fs::path(GLASSGRIND_SOURCE_DIR) / "tests" / "fuzz";
-
-/// One input may take at most this long (s): the fuzzers stop at 5 s under
-/// the sanitizers; this leaves room for a loaded CI machine.
-constexpr double max_seconds_per_input = 30.0;
-
-std::vector<fs::path> files_in(const fs::path& dir) {
-  std::vector<fs::path> out;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().filename().string().front() != '.') out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-template <class Feed>
-void replay(const std::string& target, Feed feed) {
-  const auto corpus = files_in(fuzz_dir / "corpus" / target);
-  const auto regressions = files_in(fuzz_dir / "regressions" / target);
-  // an empty folder must not pass: the seed corpus is always there
-  REQUIRE(corpus.size() >= 5);
-  std::vector<fs::path> all = regressions;
-  all.insert(all.end(), corpus.begin(), corpus.end());
-  for (const fs::path& f : all) {
-    INFO(f.string());
-    const std::string text = slurp(f);
-    const auto t0 = std::chrono::steady_clock::now();
-    REQUIRE_NOTHROW(feed(text));
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    CHECK(s < max_seconds_per_input);
-  }
-}
-
-}  // namespace
+using glassgrind::fuzz::replay;
 
 TEST_CASE("every G-code fuzz regression and seed is read and planned or refused with an Error",
           "[planner][fuzz]") {
