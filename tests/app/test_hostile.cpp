@@ -485,18 +485,21 @@ TEST_CASE("check survives any one scenario: a crash, a hang, a hostile file", "[
     scenario_dir(s, "suite/slow", scenario_text("name = \"slow\"", "reference"));
     RunOptions o;
     o.while_running = [](pid_t pid) {
-      // crash the scenario run that lasts: the child of check still running after the quick one
+      // crash the slow scenario's run while it runs
       for (int i = 0; i < 4000; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        std::vector<int> kids;  // children of any of its threads (check's workers spawn them)
+        // children of any of its threads (check's workers spawn them); the
+        // slow scenario's by its command line (the quick one may be slow too,
+        // under the sanitizers)
         std::error_code ec;
         for (const auto& task : fs::directory_iterator(fmt::format("/proc/{}/task", pid), ec)) {
           std::ifstream children(task.path() / "children");
-          for (int k; children >> k;) kids.push_back(k);
-        }
-        if (kids.size() == 1 && i > 100) {
-          ::kill(kids[0], SIGSEGV);
-          return;
+          for (int k; children >> k;) {
+            if (slurp(fmt::format("/proc/{}/cmdline", k)).find("slow") == std::string::npos) continue;
+            std::this_thread::sleep_for(std::chrono::milliseconds(300));  // well into its run
+            ::kill(k, SIGSEGV);
+            return;
+          }
         }
       }
     };
