@@ -507,7 +507,8 @@ TEST_CASE("check survives any one scenario: a crash, a hang, a hostile file", "[
     SHOW(r);
     CHECK(r.r.signal == 0);
     CHECK(r.r.exit_code == 1);
-    CHECK_THAT(r.r.out, Contains("ended by signal 11"));
+    // signal 11, or 6 where AddressSanitizer turns the SEGV into an abort
+    CHECK_THAT(r.r.out, Contains("the scenario's run failed (ended by signal"));
     CHECK_THAT(r.r.out, Contains("check: 1 passed, 1 failed"));
     CHECK_THAT(slurp(s.dir / "junit.xml"), Contains("failures=\"1\""));
   }
