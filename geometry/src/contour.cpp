@@ -185,13 +185,26 @@ void validate_closed(Contour& c) {
   }
 }
 
-std::vector<Vec2> polygonize(const Contour& c, double chord_tolerance_mm) {
+namespace {
+template <class Chords>
+std::vector<Vec2> polygonize_each(const Contour& c, double chord_tolerance_mm, Chords chords) {
   std::vector<Vec2> pts;
   for (const auto& s : c.segments) {
-    auto p = polygonize(s, chord_tolerance_mm);
+    auto p = polygonize(s, chord_tolerance_mm, chords(s));
     pts.insert(pts.end(), p.begin(), p.end() - 1);  // drop the end: next start
   }
   return pts;
+}
+}  // namespace
+
+std::vector<Vec2> polygonize(const Contour& c, double chord_tolerance_mm) {
+  return polygonize_each(c, chord_tolerance_mm, [](const Segment&) { return ArcChords::inscribed; });
+}
+
+std::vector<Vec2> polygonize_outside(const Contour& c, double chord_tolerance_mm) {
+  return polygonize_each(c, chord_tolerance_mm, [](const Segment& s) {
+    return s.ccw() ? ArcChords::circumscribed : ArcChords::inscribed;
+  });
 }
 
 }  // namespace glassgrind::geometry

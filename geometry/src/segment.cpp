@@ -142,8 +142,30 @@ int chords_for(double radius_mm, double sweep_rad, double chord_tolerance_mm) {
   return std::max(n, 1);
 }
 
-std::vector<Vec2> polygonize(const Segment& seg, double chord_tolerance_mm) {
+namespace {
+/// Largest half angle (rad) between two tangent points of a circumscribed
+/// arc, whatever the tolerance: its vertices stay within 1/cos(π/6) − 1 =
+/// 15% of the radius beyond the arc.
+constexpr double max_tangent_half_angle_rad = pi / 6;
+
+std::vector<Vec2> circumscribe(const Segment& seg, double chord_tolerance_mm) {
+  const double r = seg.radius_mm;
+  // a vertex midway between tangent points δ apart lies r(1/cos(δ/2) − 1) beyond the arc
+  const double half = std::min(std::acos(r / (r + chord_tolerance_mm)), max_tangent_half_angle_rad);
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(seg.sweep_rad) / (2.0 * half))));
+  const double delta = seg.sweep_rad / n, reach = r / std::cos(0.5 * delta);
+  std::vector<Vec2> pts;
+  pts.reserve(static_cast<std::size_t>(n) + 2);
+  pts.push_back(seg.start);
+  for (int i = 0; i < n; ++i) pts.push_back(seg.center + reach * unit(seg.start_angle_rad + (i + 0.5) * delta));
+  pts.push_back(seg.end);
+  return pts;
+}
+}  // namespace
+
+std::vector<Vec2> polygonize(const Segment& seg, double chord_tolerance_mm, ArcChords chords) {
   if (seg.is_line()) return {seg.start, seg.end};
+  if (chords == ArcChords::circumscribed) return circumscribe(seg, chord_tolerance_mm);
   const int n = chords_for(seg.radius_mm, seg.sweep_rad, chord_tolerance_mm);
   std::vector<Vec2> pts;
   pts.reserve(static_cast<std::size_t>(n) + 1);

@@ -381,7 +381,7 @@ struct Workpiece {
   double R = 75.0;          ///< wheel radius
   double chord_mm = 1e-4;   ///< chord tolerance of part and blank
   geometry::Contour part;   ///< CCW
-  Ring part_ring;           ///< CCW polygon of the part
+  Ring part_ring;           ///< CCW polygon of the part, on or outside it (geometry::polygonize_outside)
   Ring blank_ring;          ///< CCW polygon of the blank
   std::vector<Ring> stock_rings;  ///< blank − part: outer rings CCW, holes CW
   double stock_area = 0.0;

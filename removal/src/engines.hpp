@@ -27,6 +27,8 @@ struct FastEngineWork {
   long stock_edges = 0;       ///< stock edges reaching a cycle's annulus
   long tips_tested = 0;       ///< corner tips measured for the nearest one
   long part_segments_tested = 0;  ///< part segments measured for the nearest part point
+  long finish_tiles = 0;        ///< tiles of the final stock visited by finish()
+  long finish_exact_tiles = 0;  ///< of those, the tiles that needed an exact Boolean
 };
 FastEngineWork fast_engine_work(const Engine& fast);
 

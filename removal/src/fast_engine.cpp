@@ -54,7 +54,12 @@
 // ε = 1e-10 mm, far above rounding (~1e-13 mm) and far below anything
 // measured (the ring lost between cycles is 2ε × the cut width).
 //
-// The exact stock is only built at finish(), per 4 mm tile. Only the tiles
+// The exact stock is only built at finish(), per 4 mm tile. The part and
+// blank polygons lie on or outside their contours (convex arcs
+// circumscribed: geometry::polygonize_outside), so where the wheel grinds an
+// arc to size no sliver is left between the arc and its chords, and a tile
+// there is provably clear like one on a straight edge: a disc's finish()
+// needs no Boolean at all (it needed 600, 9 s, with chords inside the arcs). Only the tiles
 // that a stock edge meets are visited, and the runs of tiles between two of
 // them in a row that lie in the stock (one point query a run): the stock's
 // box of tiles, millions for a stock band round a part many metres across,
@@ -437,7 +442,7 @@ class FastEngine final : public Engine {
   /// edge meets and the tiles between them in a row that lie in the stock are
   /// visited (in the order of a scan of every tile), not every tile of the
   /// stock's box: a stock band round a part many metres across has millions.
-  std::vector<Ring> remaining_rings() const {
+  std::vector<Ring> remaining_rings() {
     std::vector<Ring> out;
     const std::vector<Sweep> sweeps = path_.all_sweeps(wp_.R);
     std::vector<Box> boxes(sweeps.size());
@@ -456,6 +461,7 @@ class FastEngine final : public Engine {
     const Edge* base = stock_.edges().data();
     // a tile that no stock edge meets is all stock or none (known_inside)
     auto visit = [&](int i, int j, bool known_inside) {
+      ++work_.finish_tiles;
       const Box tb{ox + i * tile_mm, oy + j * tile_mm, ox + (i + 1) * tile_mm, oy + (j + 1) * tile_mm};
       verts.clear();
       bound.clear();
@@ -487,6 +493,7 @@ class FastEngine final : public Engine {
       for (int s : near)
         if (covers(sweeps[static_cast<std::size_t>(s)], verts)) return;
       if (covered_by_union(near, sweeps, tb, bound)) return;
+      ++work_.finish_exact_tiles;
       ExactRegion reg = ExactRegion::intersection_of(wp_.stock(), ExactRegion::box(tb));
       if (reg.empty()) return;
       for (int s : near)

@@ -238,8 +238,8 @@ Workpiece build_workpiece(const WorkpieceSpec& spec) {
   } else {
     blank = dilate_mitred(wp.part, spec.stock_mm);
   }
-  wp.part_ring = geometry::polygonize(wp.part, wp.chord_mm);
-  wp.blank_ring = geometry::polygonize(blank, wp.chord_mm);
+  wp.part_ring = geometry::polygonize_outside(wp.part, wp.chord_mm);
+  wp.blank_ring = geometry::polygonize_outside(blank, wp.chord_mm);
   const std::string blank_source = spec.blank ? spec.blank->source : std::string();
   if (rings_apart(wp.part_ring, wp.blank_ring)) {
     // the usual case: the boundaries keep apart, so the stock is the blank

@@ -57,6 +57,71 @@ TEST_CASE("polygonised arcs keep the chord error", "[geometry][segment]") {
   CHECK(worst > 0.5e-4);  // not wastefully fine
 }
 
+TEST_CASE("a circumscribed arc's polygon keeps the arc inside it, within the chord error",
+          "[geometry][segment]") {
+  for (const double sweep : {1.2, -2.5, 2.0 * pi}) {
+    const Segment a = Segment::arc(Vec2(1, 2), 500.0, 0.3, sweep);
+    const auto pts = polygonize(a, 1e-4, ArcChords::circumscribed);
+    INFO("sweep " << sweep);
+    REQUIRE(pts.size() >= 3);
+    CHECK(pts.front() == a.start);
+    CHECK(pts.back() == a.end);
+    // every edge lies on a tangent of the circle: no point of the arc is beyond it
+    double worst_tangent = 0, worst_vertex = 0;
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      const Vec2 d = (pts[i + 1] - pts[i]).normalized();
+      worst_tangent = std::max(worst_tangent, std::abs(std::abs(cross(d, a.center - pts[i])) - 500.0));
+      worst_vertex = std::max(worst_vertex, (pts[i] - a.center).norm() - 500.0);
+    }
+    CHECK(worst_tangent < 1e-9);
+    CHECK(worst_vertex <= 1e-4);
+    CHECK(worst_vertex > 0.5e-4);  // not wastefully fine
+  }
+}
+
+TEST_CASE("a contour polygonised outside contains its region", "[geometry][contour]") {
+  // a rounded rectangle with one concave side: convex arcs are circumscribed,
+  // the concave one inscribed, so every point of the contour is on or inside
+  // the polygon and no vertex strays more than the chord error from it
+  Contour c;
+  c.segments = {Segment::line({0, 0}, {400, 0}), Segment::arc({400, 50}, 50.0, -pi / 2, pi / 2),
+                Segment::line({450, 50}, {450, 250}), Segment::arc({400, 250}, 50.0, 0.0, pi / 2)};
+  c.segments.push_back(Segment::arc_through({400, 300}, {0, 300}, {200, 500}, false));  // concave
+  c.segments.push_back(Segment::line({0, 300}, {0, 0}));
+  const double tol = 1e-4;
+  const auto poly = polygonize_outside(c, tol);
+  auto inside = [&](const Vec2& p) {  // winding test, on the boundary counts
+    bool in = false;
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      const Vec2 &a = poly[i], &b = poly[j];
+      const Vec2 e = b - a;
+      if (std::abs(cross(e, p - a)) <= 1e-9 * e.norm() && (p - a).dot(p - b) <= 0.0) return true;
+      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * e.x() / e.y()) in = !in;
+    }
+    return in;
+  };
+  int outside = 0;
+  for (const Segment& s : c.segments)
+    for (int k = 0; k <= 400; ++k)
+      if (!inside(s.point_at(s.length_mm() * k / 400))) ++outside;
+  CHECK(outside == 0);
+  double worst = 0;
+  for (const Vec2& p : poly) {
+    double d = 1e300;
+    for (const Segment& s : c.segments) d = std::min(d, s.distance_to(p));
+    worst = std::max(worst, d);
+  }
+  CHECK(worst <= tol * (1 + 1e-9));
+  // the plain polygon keeps its vertices on the contour and cuts inside the convex arcs
+  int cut = 0;
+  const auto plain = polygonize(c, tol);
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    const Vec2 mid = 0.5 * (plain[i] + plain[(i + 1) % plain.size()]);
+    if ((mid - Vec2(400, 50)).norm() < 50.0 - 0.5 * tol) ++cut;
+  }
+  CHECK(cut > 10);
+}
+
 TEST_CASE("a contour's signed area is exact with arcs", "[geometry][contour]") {
   Contour c;
   c.segments.push_back(Segment::arc_through(Vec2(10, 0), Vec2(-10, 0), Vec2(0, 0), true));

@@ -226,3 +226,110 @@ TEST_CASE("the fast engine's work per cycle does not grow with the number of mov
   CHECK(pieces_big < 200.0);
   CHECK(tips_big < 20.0);
 }
+
+namespace {
+/// The pass that grinds a CCW part whose corners are all tangent or convex:
+/// a radial lead-in to the first segment's offset, then the offset of every
+/// segment by R_T (lines moved out, CCW arcs grown, CW arcs shrunk) with an
+/// arc of radius R_T about each convex corner, once round and back to the
+/// start, in steps of at most `step` mm that end on every joint (so no
+/// chord cuts a joint short and leaves a sliver). Returns what the engine
+/// did and the final shape.
+struct FinishedPass {
+  FastEngineWork work;
+  removal::FinalShape shape;
+};
+FinishedPass grind_all_round(const geometry::Contour& part, double R_T, double step) {
+  removal::WorkpieceSpec spec;
+  spec.part = part;
+  spec.stock_mm = 0.13;
+  spec.wheel_radius_mm = R_T;
+  auto offset = [&](const Segment& s) {
+    if (s.is_line()) {
+      const Vec2 n = R_T * geometry::perp_right(s.start_tangent());
+      return Segment::line(s.start + n, s.end + n);
+    }
+    return Segment::arc(s.center, s.radius_mm + (s.ccw() ? R_T : -R_T), s.start_angle_rad, s.sweep_rad);
+  };
+  const auto& segs = part.segments;
+  const Vec2 n0 = geometry::perp_right(segs.front().start_tangent());
+  std::vector<Segment> path = {Segment::line(segs.front().start + (R_T + 5.0) * n0, segs.front().start + R_T * n0)};
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    path.push_back(offset(segs[i]));
+    const Vec2 na = geometry::perp_right(segs[i].end_tangent());
+    const Vec2 nb = geometry::perp_right(segs[(i + 1) % segs.size()].start_tangent());
+    const double turn = std::atan2(geometry::cross(na, nb), na.dot(nb));
+    if (turn > 1e-12) path.push_back(Segment::arc(segs[i].end, R_T, std::atan2(na.y(), na.x()), turn));
+  }
+  auto e = make_fast_engine(build_workpiece(spec));
+  e->step(path.front().start, Vec2::Zero(), 1e-3);
+  for (const Segment& s : path) {
+    const int n = static_cast<int>(std::ceil(s.length_mm() / step));
+    for (int k = 1; k <= n; ++k) e->step(s.point_at(s.length_mm() * k / n), Vec2::Zero(), 1e-3);
+  }
+  FinishedPass out;
+  out.shape = e->finish();
+  out.work = fast_engine_work(*e);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("arcs of the path of either sign and any radius are finished without an exact Boolean",
+          "[removal][internals][finish]") {
+  // The final stock is built per tile, and a tile needs a CGAL Boolean only
+  // where stock may be left. Before the part's convex arcs were circumscribed
+  // (geometry::polygonize_outside), every tile along them held the slivers
+  // between the true arc the wheel grinds and the chords inside it: a disc
+  // took 600 Booleans and 9 s at finish(), and those slivers (0.13 mm²)
+  // showed as remaining stock.
+  constexpr double R_T = 75.0;
+  using geometry::Contour;
+  auto rounded_rectangle = [](double w, double h, double r) {
+    Contour c;
+    c.segments = {Segment::line({r, 0}, {w - r, 0}), Segment::arc({w - r, r}, r, -pi / 2, pi / 2),
+                  Segment::line({w, r}, {w, h - r}), Segment::arc({w - r, h - r}, r, 0.0, pi / 2),
+                  Segment::line({w - r, h}, {r, h}), Segment::arc({r, h - r}, r, pi / 2, pi / 2),
+                  Segment::line({0, h - r}, {0, r}), Segment::arc({r, r}, r, pi, pi / 2)};
+    return c;
+  };
+  auto racetrack = [](double w, double h) {
+    const double r = 0.5 * h;
+    Contour c;
+    c.segments = {Segment::line({r, 0}, {w - r, 0}), Segment::arc({w - r, r}, r, -pi / 2, pi),
+                  Segment::line({w - r, h}, {r, h}), Segment::arc({r, r}, r, pi / 2, pi)};
+    return c;
+  };
+  // a plate 300 mm high whose top is a concave arc of radius rc and sweep
+  // 80°, as wide as the arc's chord: the path arc has radius rc − R_T,
+  // above, equal to or below R_T
+  auto concave_top = [](double rc) {
+    const double a = 40.0 * pi / 180, w = 2.0 * rc * std::sin(a), sag = rc * (1.0 - std::cos(a));
+    Contour c;
+    c.segments = {Segment::line({0, 0}, {w, 0}), Segment::line({w, 0}, {w, 300}),
+                  Segment::arc_through({w, 300}, {0, 300}, {0.5 * w, 300 + rc - sag}, false),
+                  Segment::line({0, 300}, {0, 0})};
+    return c;
+  };
+  struct Shape {
+    const char* name;
+    Contour part;
+  };
+  Contour disc;
+  disc.segments = {Segment::arc({0, 0}, 300.0, 0.0, pi), Segment::arc({0, 0}, 300.0, pi, pi)};
+  const Shape shapes[] = {{"disc of radius 300", disc},
+                          {"rectangle with R50 corners (below R_T)", rounded_rectangle(600, 400, 50)},
+                          {"racetrack", racetrack(800, 300)},
+                          {"concave arc of radius 400 (path 325)", concave_top(400)},
+                          {"concave arc of radius 225 (path 150)", concave_top(225)},
+                          {"concave arc of radius 150 (path R_T)", concave_top(150)}};
+  for (const Shape& sh : shapes) {
+    SECTION(sh.name) {
+      const FinishedPass f = grind_all_round(sh.part, R_T, 0.06);
+      INFO(f.work.finish_tiles << " tiles, " << f.work.finish_exact_tiles << " exact");
+      CHECK(f.work.finish_tiles > 100);
+      CHECK(f.work.finish_exact_tiles == 0);
+      CHECK(f.shape.remaining_mm2 == 0.0);
+      CHECK(f.shape.conservation_error_rel < 1e-6);
+    }
+  }
+}

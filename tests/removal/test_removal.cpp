@@ -443,9 +443,9 @@ TEST_CASE("on an arc, h_eq is d_c scaled by the radii and a_e is the ring's widt
         worst_ae = std::max(worst_ae, std::abs(r.m[i].a_e_mm - d_c));
       }
       INFO("h_eq closed form " << h << " mm, worst deviation " << worst_h << " mm");
-      // the part and blank polygons sit inside their circles by up to the
-      // 1e-4 mm chord tolerance (2/3 of it on average), which thickens the
-      // ring by ~0.07 µm
+      // the part and blank polygons sit outside their circles by up to the
+      // 1e-4 mm chord tolerance (1/3 of it on average, both alike), so the
+      // ring keeps its thickness on average and varies by a fraction of 0.1 µm
       CHECK(worst_h < 0.1 * um);
       CHECK(worst_ae < 1 * um);
       // the projection on the normal through the wheel centre would give this

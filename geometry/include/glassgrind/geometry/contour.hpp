@@ -55,5 +55,12 @@ void validate_closed(Contour& c);
 
 /// Polygon vertices of the whole contour (closed; last vertex != first).
 std::vector<Vec2> polygonize(const Contour& c, double chord_tolerance_mm);
+/// Polygon vertices of the whole contour that keep on or to the right of
+/// every segment, within chord_tolerance_mm of it: counter-clockwise arcs are
+/// circumscribed, clockwise arcs inscribed. For a CCW contour the polygon
+/// contains the region the contour encloses, so material outside the polygon
+/// lies outside the contour too (the removal engines' stock: no sliver
+/// between an arc and its chords is left standing once the arc is ground).
+std::vector<Vec2> polygonize_outside(const Contour& c, double chord_tolerance_mm);
 
 }  // namespace glassgrind::geometry

@@ -55,9 +55,20 @@ struct Segment {
   double project(const Vec2& p) const;
 };
 
-/// Points along seg with chord error at most chord_tolerance_mm (arcs) —
-/// includes both end points; a line gives its two end points.
-std::vector<Vec2> polygonize(const Segment& seg, double chord_tolerance_mm);
+/// Which side of an arc its polygon keeps to.
+enum class ArcChords {
+  inscribed,      ///< vertices on the arc, chords on the centre's side of it
+  circumscribed,  ///< edges tangent to the arc, vertices beyond it (the end points on it)
+};
+
+/// Points along seg, within chord_tolerance_mm of it (arcs), including both
+/// end points; a line gives its two end points. An inscribed arc's n chords
+/// have their vertices on the arc; a circumscribed arc's polygon runs from
+/// the start along the start tangent, through n vertices at radius
+/// r / cos(δ/2) midway between n + 1 tangent points δ = sweep / n apart, and
+/// along the end tangent to the end, so no point of the arc lies beyond it.
+std::vector<Vec2> polygonize(const Segment& seg, double chord_tolerance_mm,
+                             ArcChords chords = ArcChords::inscribed);
 
 /// Number of chords an arc of radius r and sweep |sweep| needs for the given
 /// chord error (at least 1).
