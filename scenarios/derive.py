@@ -245,6 +245,80 @@ increasing = ["pivot", "extend", "four-arc"]
     circle = ["%", "(600 mm disc)", "G21 G90 G17", "G0 X300 Y0", "G3 X300 Y0 I-300 J0 F3600", "M2", "%"]
     write("circle", t, {"circle.ngc": "\n".join(circle) + "\n"})
 
+    # --- the round shapes shops grind every day: tangent arcs and lines, no corners --------
+    # The wheel centre runs on the part offset by R_T: each arc's radius grows
+    # by R_T (a closed convex contour's offset is 2 pi R_T longer), and the
+    # whole loop is one move at v_max (v^2 / (rho + R_T) stays below the
+    # acceleration limits). h_eq on an arc of radius rho is d_c (rho + d_c/2) /
+    # (rho + R_T); the median over the loop is that of the kind of segment that
+    # takes more than half of its length.
+    def round_shape(name, description, program, lines, contour_mm, median_heq):
+        L = contour_mm + 2 * math.pi * RT
+        t = header(name, description, program)
+        t += '"runs.four-arc.summary.convex_corners" = { value = 0, abs = 0.5 }\n'
+        t += f'"runs.four-arc.summary.path_length_mm" = {{ value = {L + 2 * LEAD!r}, abs = 1e-6 }}\n'
+        t += f'"runs.four-arc.summary.cycle_time_s" = {{ value = {rest_to_rest_s(L) + 2 * rest_to_rest_s(LEAD)!r}, abs = 0.002 }}\n'
+        t += f'"runs.four-arc.summary.median_h_eq_on_edges_mm" = {{ value = {median_heq!r}, abs = 1e-4 }}\n'
+        t += f'"runs.four-arc.summary.max_a_e_mm" = {{ value = {DC!r}, abs = 1e-4 }}\n'
+        # ground to size all round: the polygons of part and blank lie outside
+        # their arcs, so no sliver between an arc and its chords is left
+        t += '"runs.four-arc.summary.remaining_stock_mm2" = { max = 1e-6 }\n'
+        t += '"runs.four-arc.summary.max_undercut_mm" = { max = 0.001 }\n'
+        t += '"runs.four-arc.summary.max_overcut_mm" = { max = 1e-4 }\n'
+        t += '"runs.four-arc.summary.conservation_error_rel" = { max = 1e-6 }\n'
+        write(name, t, {program: "\n".join(["%", f"({description})", "G21 G90 G17"] + lines + ["M2", "%"]) + "\n"})
+
+    def arc_heq(rho):
+        return DC * (rho + DC / 2) / (rho + RT)
+
+    # a racetrack 1200 x 500: two 700 mm lines and two R250 half circles (the
+    # arcs take 2 pi 325 = 2042 mm of the 3442 mm loop)
+    round_shape("racetrack", "a 1200 x 500 mm racetrack: 700 mm lines and R250 ends", "racetrack.ngc",
+                ["G0 X-350 Y-250", "G1 X350 Y-250 F3600", "G3 X350 Y250 I0 J250", "G1 X-350 Y250",
+                 "G3 X-350 Y-250 I0 J-250"], 2 * 700 + 2 * math.pi * 250, arc_heq(250.0))
+    # a 1200 x 800 rectangle with R50 corners, a radius below R_T (the lines
+    # take 3600 of the 3985 mm loop)
+    rr = 50.0
+    round_shape("rounded-rectangle-r50", "a 1200 x 800 mm rectangle with R50 corners, below R_T",
+                "rounded.ngc",
+                ["G0 X0 Y-400", "G1 X550 Y-400 F3600", "G3 X600 Y-350 I0 J50", "G1 X600 Y350",
+                 "G3 X550 Y400 I-50 J0", "G1 X-550 Y400", "G3 X-600 Y350 I0 J-50", "G1 X-600 Y-350",
+                 "G3 X-550 Y-400 I50 J0", "G1 X0 Y-400"],
+                2 * (1100 + 700) + 2 * math.pi * rr, DC)
+    # a four-centre oval 900 x 500: end arcs r1 = 150 about (+-300, 0), side
+    # arcs r2 = ((a - r1)^2 + b^2 - r1^2) / (2 (b - r1)) = 650 about (0, -+400),
+    # tangent at (+-390, +-120); the side arcs take 2 x 73.74 deg of 725 mm
+    # radius, 1867 of the 2702 mm loop
+    a_half, b_half, r1 = 450.0, 250.0, 150.0
+    r2 = ((a_half - r1) ** 2 + b_half ** 2 - r1 ** 2) / (2 * (b_half - r1))
+    end_sweep = 2 * math.atan2(0.8, 0.6)
+    round_shape("oval-four-centre", "a four-centre oval 900 x 500 mm: R150 ends, R650 sides", "oval.ngc",
+                ["G0 X450 Y0", "G3 X390 Y120 I-150 J0 F3600", "G3 X-390 Y120 I-390 J-520",
+                 "G3 X-390 Y-120 I90 J-120", "G3 X390 Y-120 I390 J520", "G3 X450 Y0 I-90 J120"],
+                2 * end_sweep * r1 + 2 * (math.pi - end_sweep) * r2, arc_heq(r2))
+
+    # an ellipse 900 x 500 from a DXF ELLIPSE entity: the reader fits it with
+    # tangent arcs; the offset loop is the ellipse's perimeter (a periodic
+    # integrand: the trapezoid rule converges exponentially) plus 2 pi R_T
+    n = 20000
+    perimeter = sum(math.hypot(450 * math.sin(2 * math.pi * k / n), 250 * math.cos(2 * math.pi * k / n))
+                    for k in range(n)) * 2 * math.pi / n
+    L = perimeter + 2 * math.pi * RT
+    t = header("ellipse-dxf", "a 900 x 500 mm ellipse from a DXF ELLIPSE entity", "ellipse.dxf")
+    t += '"runs.four-arc.summary.convex_corners" = { value = 0, abs = 0.5 }\n'
+    # the fit's arcs stay within its tolerance of the ellipse: the length to 0.01 mm
+    t += f'"runs.four-arc.summary.path_length_mm" = {{ value = {L + 2 * LEAD!r}, abs = 0.01 }}\n'
+    t += f'"runs.four-arc.summary.max_a_e_mm" = {{ value = {DC!r}, abs = 1e-3 }}\n'
+    t += '"runs.four-arc.summary.remaining_stock_mm2" = { max = 1e-6 }\n'
+    t += '"runs.four-arc.summary.max_undercut_mm" = { max = 0.001 }\n'
+    t += '"runs.four-arc.summary.max_overcut_mm" = { max = 1e-4 }\n'
+    t += '"runs.four-arc.summary.conservation_error_rel" = { max = 1e-6 }\n'
+    ellipse = ["0", "SECTION", "2", "HEADER", "9", "$INSUNITS", "70", "4", "0", "ENDSEC",
+               "0", "SECTION", "2", "ENTITIES",
+               "0", "ELLIPSE", "8", "0", "10", "0", "20", "0", "30", "0", "11", "450", "21", "0", "31", "0",
+               "40", fmt(250 / 450), "41", "0", "42", fmt(2 * math.pi), "0", "ENDSEC", "0", "EOF"]
+    write("ellipse-dxf", t, {"ellipse.dxf": "\n".join(ellipse) + "\n"})
+
     # --- line-arc corners: a D shape; arc-arc corners: a lens ---------------------------
     rd = 400.0
     dshape = ["%", "(D shape: a half disc of radius 400 mm on its diameter)", "G21 G90 G17", "G0 X-400 Y0",
