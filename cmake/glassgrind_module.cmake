@@ -26,6 +26,10 @@ function(glassgrind_module name)
     PUBLIC ${ARG_PUBLIC}
     PRIVATE glassgrind::warnings ${ARG_PRIVATE})
   set_target_properties(glassgrind_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # No code reads errno after a math function, and without it sqrt is one
+  # instruction the compiler can schedule and vectorise (the removal front
+  # solver takes several per cycle).
+  target_compile_options(glassgrind_${name} PRIVATE -fno-math-errno)
   if(GLASSGRIND_SANITIZE AND "CGAL::CGAL" IN_LIST ARG_PRIVATE)
     # CGAL's arrangement iterators (under every Polygon_set_2 Boolean)
     # static_cast DCEL records to the Arrangement's derived handle types,

@@ -39,6 +39,8 @@ bool ScenarioCheck::pass() const {
   return error.empty() && std::all_of(rows.begin(), rows.end(), [](const CheckRow& r) { return r.pass; });
 }
 
+int core_count() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
 void CheckOptions::validate() const {
   if (jobs < 1) throw Error(fmt::format("-j must be at least 1, got {}", jobs));
   if (shard_count < 1 || shard_index < 1 || shard_index > shard_count)
@@ -109,7 +111,8 @@ std::vector<CheckRow> evaluate_expectations(const Scenario& sc, const nlohmann::
   return rows;
 }
 
-ScenarioCheck check_scenario(const Scenario& sc, bool update, const std::optional<fs::path>& report_dir) {
+ScenarioCheck check_scenario(const Scenario& sc, bool update, const std::optional<fs::path>& report_dir,
+                             const SampleSelection& samples) {
   ScenarioCheck out;
   out.name = sc.name;
   out.file = sc.file;
@@ -123,7 +126,7 @@ ScenarioCheck check_scenario(const Scenario& sc, bool update, const std::optiona
       out.rows = evaluate_expectations(sc, result.report, &measured);
       if (update) update_expectations(sc, measured);
     }
-    if (report_dir) write_report(result, *report_dir, true, out.rows);
+    if (report_dir) write_report(result, *report_dir, true, out.rows, samples);
   } catch (const Error& e) {
     if (sc.expect_error) {
       const bool ok = std::string(e.what()).find(*sc.expect_error) != std::string::npos;
@@ -266,7 +269,7 @@ ScenarioCheck check_file_isolated(const fs::path& file, const CheckOptions& o) {
   std::vector<std::string> argv{o.executable, std::string(check_one_command), file.string()};
   if (o.update) argv.emplace_back("--update");
   if (!o.filter.empty()) argv.insert(argv.end(), {"--filter", o.filter});
-  if (o.report_root) argv.insert(argv.end(), {"--reports", o.report_root->string()});
+  if (o.report_root) argv.insert(argv.end(), {"--reports", o.report_root->string(), "--samples", to_string(o.samples)});
   const auto t0 = std::chrono::steady_clock::now();
   const ChildOutcome child = run_child(argv, o.timeout_s);
   if (child.exit_code == 0 && !child.timed_out) {
@@ -306,7 +309,7 @@ ScenarioCheck check_file(const fs::path& file, const CheckOptions& o) {
   }
   std::optional<fs::path> dir;
   if (o.report_root) dir = *o.report_root / report_folder_name(s.name);
-  c = check_scenario(s, o.update, dir);
+  c = check_scenario(s, o.update, dir, o.samples);
   c.inputs = scenario_inputs(s);
   return c;
 }

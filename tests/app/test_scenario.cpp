@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <unistd.h>
 
 using namespace glassgrind;
@@ -191,4 +192,13 @@ TEST_CASE("metric paths walk the report document", "[app][report]") {
   CHECK(metric_at(doc, "runs.four-arc.corners.1.fallback") == 0.0);
   CHECK_FALSE(metric_at(doc, "runs.four-arc.corners.2.theta1_deg").has_value());
   CHECK_FALSE(metric_at(doc, "runs.four-arc").has_value());
+}
+
+TEST_CASE("check runs as many scenarios at once as there are cores unless told", "[app][check]") {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  CHECK(core_count() == std::max(1, cores));
+  CHECK(CheckOptions{}.jobs == core_count());
+  CheckOptions o;
+  o.jobs = 0;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("-j must be at least 1"));
 }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
+#include <glassgrind/app/report.hpp>
 #include <glassgrind/app/scenario.hpp>
 
 #include <nlohmann/json_fwd.hpp>
@@ -36,15 +37,20 @@ struct ScenarioCheck {
   bool pass() const;
 };
 
+/// The number of cores this machine runs threads on (at least 1): check's
+/// default number of scenarios run in parallel.
+int core_count();
+
 /// What `glassgrind check` does.
 struct CheckOptions {
   std::vector<std::filesystem::path> paths;  ///< scenario files or folders
   std::string filter;                        ///< ECMAScript regex on scenario names; empty = all
-  int jobs = 1;                              ///< scenarios run in parallel
+  int jobs = core_count();                   ///< scenarios run in parallel
   int shard_index = 1, shard_count = 1;      ///< run the scenarios with position % count == index - 1
   bool update = false;                       ///< rewrite [expect] values from the results
   std::optional<std::filesystem::path> junit;  ///< write a JUnit XML report here
   std::optional<std::filesystem::path> report_root;  ///< write each scenario's report folder below
+  SampleSelection samples;  ///< which cycles the report folders' samples files hold
   /// The glassgrind binary: each scenario runs in its own process
   /// (`glassgrind __check-one`), so that a crash or hang fails that scenario
   /// only. Empty: in this process.
@@ -59,9 +65,11 @@ struct CheckOptions {
 std::vector<CheckRow> evaluate_expectations(const Scenario& scenario, const nlohmann::json& report,
                                             std::vector<double>* measured = nullptr);
 
-/// Checks one scenario against its expectations.
+/// Checks one scenario against its expectations; writes its report folder to
+/// report_dir if given, with the samples selected.
 ScenarioCheck check_scenario(const Scenario& scenario, bool update,
-                             const std::optional<std::filesystem::path>& report_dir = {});
+                             const std::optional<std::filesystem::path>& report_dir = {},
+                             const SampleSelection& samples = {});
 
 /// The hidden subcommand that runs one scenario file for run_check.
 inline constexpr std::string_view check_one_command = "__check-one";
