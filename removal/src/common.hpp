@@ -359,6 +359,12 @@ class StockIndex {
   /// known).
   bool inside(const Vec2& p, double* clear) const;
   const std::vector<Edge>& edges() const { return edges_; }
+  /// The chains of consecutive ring edges among the given edge numbers
+  /// (sorted in place), as their vertices in ring order: a whole ring comes
+  /// back closed (last point = first). Edges of one ring are numbered in
+  /// ring order, so a chain is a run of consecutive numbers, which may wrap
+  /// round from the ring's last edge to its first.
+  std::vector<Ring> chains(std::vector<int>& edge_ids) const;
   const BoxTree& tree() const { return tree_; }
   const Box& bbox() const { return bbox_; }
   std::size_t memory_bytes() const;
@@ -367,6 +373,8 @@ class StockIndex {
   int cell_x(double x) const { return floor_int((x - ox_) / h_); }
   int cell_y(double y) const { return floor_int((y - oy_) / h_); }
   std::vector<Edge> edges_;
+  std::vector<int> ring_of_;     ///< the ring of each edge
+  std::vector<int> ring_begin_;  ///< the first edge of each ring, and one past the last
   BoxTree tree_;
   Box bbox_;
   double ox_ = 0.0, oy_ = 0.0, h_ = 1.0;

@@ -8,9 +8,16 @@
 namespace glassgrind::removal::detail {
 
 std::unique_ptr<Engine> make_reference_engine(Workpiece wp);
-/// direct_crescent off: every cycle takes the front solver's general
-/// construction (for the tests that check the direct one against it).
-std::unique_ptr<Engine> make_fast_engine(Workpiece wp, bool direct_crescent = true);
+/// The fast engine's short cuts, each of which a test checks against the
+/// general construction it replaces.
+struct FastEngineOptions {
+  /// Off: every cycle takes the front solver's general construction.
+  bool direct_crescent = true;
+  /// Off: finish() builds a tile's exact stock by intersecting the whole
+  /// stock's exact region with the tile, not from the stock edges near it.
+  bool local_tile_stock = true;
+};
+std::unique_ptr<Engine> make_fast_engine(Workpiece wp, FastEngineOptions options = {});
 /// The cycles a fast engine has solved with the direct crescent construction.
 long direct_crescent_cycles(const Engine& fast);
 
@@ -29,6 +36,7 @@ struct FastEngineWork {
   long part_segments_tested = 0;  ///< part segments measured for the nearest part point
   long finish_tiles = 0;        ///< tiles of the final stock visited by finish()
   long finish_exact_tiles = 0;  ///< of those, the tiles that needed an exact Boolean
+  long finish_local_tiles = 0;  ///< of those, the tiles whose exact stock was built from the edges near them
 };
 FastEngineWork fast_engine_work(const Engine& fast);
 

@@ -12,6 +12,7 @@
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
@@ -136,6 +137,95 @@ ExactRegion ExactRegion::intersection_of(const ExactRegion& a, const ExactRegion
     ExactRegion r;
     r.impl_->set.intersection(a.impl_->set, b.impl_->set);
     return r;
+  });
+}
+
+namespace {
+/// The closed polygon of an open chain: its points, then out along the ray
+/// from c through its last point to the box `far`, round far's boundary
+/// counter-clockwise (through its corners) to the ray through its first
+/// point, and back in to it.
+Polygon closed_far_outside(const Ring& chain, const Vec2& c, const Box& far) {
+  // where the ray from c through q leaves far, and its position along far's
+  // boundary counted counter-clockwise from the corner (x1, y0): 0..4
+  auto exit = [&](const Vec2& q, double& pos) {
+    const Vec2 d = q - c;
+    const double w = far.x1 - far.x0, h = far.y1 - far.y0;
+    double t = 1e300;
+    int side = 0;  // 0 right, 1 top, 2 left, 3 bottom
+    auto take = [&](double ts, int sd) {
+      if (ts < t) t = ts, side = sd;
+    };
+    if (d.x() > 0.0) take((far.x1 - c.x()) / d.x(), 0);
+    if (d.y() > 0.0) take((far.y1 - c.y()) / d.y(), 1);
+    if (d.x() < 0.0) take((far.x0 - c.x()) / d.x(), 2);
+    if (d.y() < 0.0) take((far.y0 - c.y()) / d.y(), 3);
+    const Vec2 e = c + t * d;
+    const double ex = std::clamp(e.x(), far.x0, far.x1), ey = std::clamp(e.y(), far.y0, far.y1);
+    switch (side) {
+      case 0: pos = (ey - far.y0) / h; return Vec2(far.x1, ey);
+      case 1: pos = 1.0 + (far.x1 - ex) / w; return Vec2(ex, far.y1);
+      case 2: pos = 2.0 + (far.y1 - ey) / h; return Vec2(far.x0, ey);
+      default: pos = 3.0 + (ex - far.x0) / w; return Vec2(ex, far.y0);
+    }
+  };
+  const Vec2 corner[4] = {{far.x1, far.y1}, {far.x0, far.y1}, {far.x0, far.y0}, {far.x1, far.y0}};
+  Ring out(chain);
+  double p_end = 0.0, p_start = 0.0;
+  out.push_back(exit(chain.back(), p_end));
+  const Vec2 back_in = exit(chain.front(), p_start);
+  if (p_start <= p_end) p_start += 4.0;
+  // corner k (of the side ending at position k + 1) lies at position k + 1
+  for (int k = static_cast<int>(std::floor(p_end)); k + 1 < p_start; ++k) out.push_back(corner[k % 4]);
+  out.push_back(back_in);
+  return to_polygon(out);
+}
+}  // namespace
+
+std::optional<ExactRegion> ExactRegion::chains_in_box(const std::vector<Ring>& chains, const Box& t,
+                                                      const Box& reach) {
+  return guarded("chains_in_box", [&]() -> std::optional<ExactRegion> {
+    Box far = reach;
+    for (const Ring& ch : chains)
+      for (const Vec2& q : ch) far.add(q);
+    far = far.inflated(1.0 + 0.5 * std::max(far.x1 - far.x0, far.y1 - far.y0));
+    const Vec2 c(0.5 * (reach.x0 + reach.x1), 0.5 * (reach.y0 + reach.y1));
+    const ExactRegion tile = box(t);
+    ExactRegion r;
+    for (const Ring& ch : chains) {
+      if (ch.size() < 2) continue;
+      Polygon p = ch.front() == ch.back() ? to_polygon(Ring(ch.begin(), ch.end() - 1)) : closed_far_outside(ch, c, far);
+      if (p.size() < 3 || !p.is_simple()) return std::nullopt;
+      if (p.orientation() == CGAL::CLOCKWISE) p.reverse_orientation();
+      PSet piece(p);
+      piece.intersection(tile.impl_->set);
+      r.impl_->set.symmetric_difference(piece);
+    }
+    return r;
+  });
+}
+
+int ExactRegion::rings_side(const std::vector<Ring>& rings, const Vec2& p) {
+  return guarded("rings_side", [&] {
+    const Point q(p.x(), p.y());
+    bool inside = false;
+    std::vector<Point> pts;
+    for (const Ring& ring : rings) {
+      pts.clear();
+      for (const Vec2& v : ring) pts.emplace_back(v.x(), v.y());
+      if (pts.size() < 3) continue;
+      const CGAL::Bounded_side b = CGAL::bounded_side_2(pts.begin(), pts.end(), q, K());
+      if (b == CGAL::ON_BOUNDARY) return 0;
+      if (b == CGAL::ON_BOUNDED_SIDE) inside = !inside;
+    }
+    return inside ? 1 : -1;
+  });
+}
+
+int ExactRegion::side(const Vec2& p) const {
+  return guarded("oriented_side", [&] {
+    const CGAL::Oriented_side s = impl_->set.oriented_side(Point(p.x(), p.y()));
+    return s == CGAL::ON_POSITIVE_SIDE ? 1 : s == CGAL::ON_NEGATIVE_SIDE ? -1 : 0;
   });
 }
 

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace glassgrind::removal::detail {
@@ -66,6 +67,24 @@ class ExactRegion {
 
   /// a ∩ b, without copying a.
   static ExactRegion intersection_of(const ExactRegion& a, const ExactRegion& b);
+  /// The part of box t that an odd number of the chains enclose, each chain
+  /// closed far outside `reach` (a box about t): an open chain, whose two
+  /// ends lie outside reach, by rays from reach's centre through its ends out
+  /// to a box about everything and round that box counter-clockwise; a chain
+  /// whose last point equals its first as it is. Up to complement within t,
+  /// this is the region the rings the chains were cut from bound in t, if
+  /// the chains hold every ring edge that meets reach (the rest of each ring
+  /// and its closures lie outside reach, so they cross any ray from a point
+  /// of t alike: their parity is one constant over t). Exact: the closures'
+  /// vertices lie outside reach, the edges in t are the chains' own.
+  /// std::nullopt if a closed chain is not a simple polygon.
+  static std::optional<ExactRegion> chains_in_box(const std::vector<Ring>& chains, const Box& t, const Box& reach);
+  /// Where p lies in the region the rings bound (each ring's interior
+  /// counted by parity, as outer rings and their holes): −1 outside, 0 on a
+  /// ring, +1 inside. Exact.
+  static int rings_side(const std::vector<Ring>& rings, const Vec2& p);
+  /// Where p lies in this set: −1 outside, 0 on its boundary, +1 inside. Exact.
+  int side(const Vec2& p) const;
 
   void difference(const ExactRegion& other);
   void intersection(const ExactRegion& other);

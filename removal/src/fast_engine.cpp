@@ -105,7 +105,9 @@
 #include "engines.hpp"
 #include "front.hpp"
 
+#include <cmath>
 #include <cstdint>
+#include <optional>
 
 namespace glassgrind::removal::detail {
 
@@ -114,6 +116,9 @@ namespace {
 constexpr double eps_mm = 1e-10;
 /// Travel (mm) for which the stock-edge and piece candidates are kept.
 constexpr double refresh_mm = 0.5;
+/// How far beyond a tile (mm) the stock edges are taken that build its
+/// exact stock at finish(): the chains' closures keep outside this.
+constexpr double tile_reach_mm = 0.01;
 /// Chord error of the swept regions subtracted at finish() (mm).
 constexpr double finish_chord_mm = 1e-5;
 /// A tile counts as met by a stock edge that passes within this (mm) of it:
@@ -210,9 +215,9 @@ class StepAhead {
 
 class FastEngine final : public Engine {
  public:
-  FastEngine(Workpiece wp, bool direct_crescent) : wp_(std::move(wp)), geo_(wp_) {
+  FastEngine(Workpiece wp, FastEngineOptions options) : wp_(std::move(wp)), geo_(wp_), local_tile_stock_(options.local_tile_stock) {
     stock_.build(wp_.stock_rings);
-    solver_.enable_crescent(direct_crescent);
+    solver_.enable_crescent(options.direct_crescent);
   }
   long direct_crescent_cycles() const { return solver_.crescent_cycles(); }
   FastEngineWork work() const {
@@ -494,7 +499,7 @@ class FastEngine final : public Engine {
         if (covers(sweeps[static_cast<std::size_t>(s)], verts)) return;
       if (covered_by_union(near, sweeps, tb, bound)) return;
       ++work_.finish_exact_tiles;
-      ExactRegion reg = ExactRegion::intersection_of(wp_.stock(), ExactRegion::box(tb));
+      ExactRegion reg = tile_stock(tb);
       if (reg.empty()) return;
       for (int s : near)
         for (const Ring& poly : sweeps[static_cast<std::size_t>(s)].polygons(finish_chord_mm, tb.inflated(0.01))) {
@@ -517,6 +522,38 @@ class FastEngine final : public Engine {
       for (int g = i + 1; g < next; ++g) visit(g, j, true);
     }
     return out;
+  }
+
+  /// The stock in tile tb, exact, from the chains of stock edges that meet
+  /// it (ExactRegion::chains_in_box): its cost grows with those edges, not
+  /// with the whole stock, as an intersection with the whole stock's exact
+  /// region does (28 ms a tile on the curtain wall's 30,000 edges, and its
+  /// construction the first time). The chains' closures far outside the
+  /// tile fix the region up to complement; one exact point test of the
+  /// stock's rings settles which. Falls back to the whole stock where a
+  /// closed chain is not simple.
+  ExactRegion tile_stock(const Box& tb) {
+    const Box reach = tb.inflated(tile_reach_mm);
+    std::vector<int> ids;
+    // every edge whose box meets reach: the others, and so the chains' ends, lie outside it
+    stock_.tree().query([&](const Box& b) { return b.intersects(reach); }, [&](int e) { ids.push_back(e); });
+    std::optional<ExactRegion> local;
+    if (local_tile_stock_) local = ExactRegion::chains_in_box(stock_.chains(ids), tb, reach);
+    if (local) {
+      // a point of the tile on neither boundary tells whether the chains gave the stock or its complement
+      for (int k = 0; k < 16; ++k) {
+        const Vec2 p(tb.x0 + (0.5 + 0.37 * std::sin(1.3 * k)) * (tb.x1 - tb.x0),
+                     tb.y0 + (0.5 + 0.41 * std::cos(1.7 * k)) * (tb.y1 - tb.y0));
+        const int in_stock = ExactRegion::rings_side(wp_.stock_rings, p), in_local = local->side(p);
+        if (in_stock == 0 || in_local == 0) continue;
+        ++work_.finish_local_tiles;
+        if (in_stock == in_local) return std::move(*local);
+        ExactRegion rest = ExactRegion::box(tb);
+        rest.difference(*local);
+        return rest;
+      }
+    }
+    return ExactRegion::intersection_of(wp_.stock(), ExactRegion::box(tb));
   }
 
   /// The tiles (id j·nx + i, sorted) that a stock edge meets or passes
@@ -688,6 +725,7 @@ class FastEngine final : public Engine {
 
   Workpiece wp_;
   CycleGeometry geo_;
+  bool local_tile_stock_ = true;
   PathRecorder path_;
   StockIndex stock_;
   FrontSolver solver_;
@@ -708,8 +746,8 @@ class FastEngine final : public Engine {
 };
 }  // namespace
 
-std::unique_ptr<Engine> make_fast_engine(Workpiece wp, bool direct_crescent) {
-  return std::make_unique<FastEngine>(std::move(wp), direct_crescent);
+std::unique_ptr<Engine> make_fast_engine(Workpiece wp, FastEngineOptions options) {
+  return std::make_unique<FastEngine>(std::move(wp), options);
 }
 
 long direct_crescent_cycles(const Engine& fast) {

@@ -3,6 +3,7 @@
 // with its point-location grid.
 #include "common.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 namespace glassgrind::removal::detail {
@@ -82,6 +83,8 @@ inline double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return cross
 
 void StockIndex::build(const std::vector<Ring>& rings) {
   edges_.clear();
+  ring_of_.clear();
+  ring_begin_.assign(1, 0);
   bbox_ = Box{};
   for (const Ring& r : rings) {
     if (r.size() < 3) continue;
@@ -90,8 +93,10 @@ void StockIndex::build(const std::vector<Ring>& rings) {
       const Vec2& b = r[(i + 1) % r.size()];
       if (a == b) continue;
       edges_.push_back({a, b});
+      ring_of_.push_back(static_cast<int>(ring_begin_.size()) - 1);
       bbox_.add(a);
     }
+    if (static_cast<int>(edges_.size()) > ring_begin_.back()) ring_begin_.push_back(static_cast<int>(edges_.size()));
   }
   std::vector<Box> boxes(edges_.size());
   for (std::size_t i = 0; i < edges_.size(); ++i) {
@@ -180,6 +185,50 @@ void StockIndex::build(const std::vector<Ring>& rings) {
       centre_inside_[c] = static_cast<unsigned char>(k & 1u);
     }
   }
+}
+
+std::vector<Ring> StockIndex::chains(std::vector<int>& ids) const {
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  std::vector<Ring> out;
+  std::size_t k = 0;
+  while (k < ids.size()) {
+    const int ring = ring_of_[static_cast<std::size_t>(ids[k])];
+    const int first = ring_begin_[static_cast<std::size_t>(ring)], last = ring_begin_[static_cast<std::size_t>(ring) + 1];
+    // this ring's edges among ids: [k, m)
+    std::size_t m = k;
+    while (m < ids.size() && ids[m] < last) ++m;
+    if (static_cast<int>(m - k) == last - first) {  // every edge: the ring itself, closed
+      Ring r;
+      for (int e = first; e < last; ++e) r.push_back(edges_[static_cast<std::size_t>(e)].a);
+      r.push_back(r.front());
+      out.push_back(std::move(r));
+      k = m;
+      continue;
+    }
+    // runs of consecutive edges; one that ends at the ring's last edge goes
+    // on with the run that starts at its first
+    std::vector<std::pair<int, int>> runs;  // [from, to] edge numbers
+    for (std::size_t i = k; i < m; ++i) {
+      const int e = ids[i];
+      if (!runs.empty() && runs.back().second + 1 == e) runs.back().second = e;
+      else runs.emplace_back(e, e);
+    }
+    if (runs.size() > 1 && runs.back().second == last - 1 && runs.front().first == first) {
+      runs.front().first = runs.back().first;  // wraps: from the back run round to the front one
+      runs.pop_back();
+    }
+    for (const auto& [from, to] : runs) {
+      Ring r;
+      const int n = last - first;
+      const int count = ((to - from) % n + n) % n + 1;
+      for (int j = 0; j < count; ++j) r.push_back(edges_[static_cast<std::size_t>(first + (from - first + j) % n)].a);
+      r.push_back(edges_[static_cast<std::size_t>(to)].b);
+      out.push_back(std::move(r));
+    }
+    k = m;
+  }
+  return out;
 }
 
 bool StockIndex::inside(const Vec2& p, double* clear) const {

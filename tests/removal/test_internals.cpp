@@ -88,8 +88,8 @@ TEST_CASE("the direct crescent construction agrees with the general one cycle by
     }
     at -= s.length_mm();
   }
-  auto direct = make_fast_engine(build_workpiece(spec), true);
-  auto general = make_fast_engine(build_workpiece(spec), false);
+  auto direct = make_fast_engine(build_workpiece(spec));
+  auto general = make_fast_engine(build_workpiece(spec), {.direct_crescent = false});
   double worst = 0.0, total = 0.0;
   for (const Vec2& x : c) {
     const removal::CycleMetrics a = direct->step(x, Vec2::Zero(), 1e-3);
@@ -332,4 +332,63 @@ TEST_CASE("arcs of the path of either sign and any radius are finished without a
       CHECK(f.shape.conservation_error_rel < 1e-6);
     }
   }
+}
+
+TEST_CASE("a tile's exact stock built from the edges near it is the whole stock's in that tile",
+          "[removal][internals][finish]") {
+  // A pass that leaves stock standing: the straight runs 0.05 mm short of
+  // the part, the pivots in 2 mm chords that cut the tips. Every tile along
+  // them needs its exact stock; built from the chains of stock edges near
+  // the tile (ExactRegion::chains_in_box) it must give the same remaining
+  // stock as the intersection with the whole stock's exact region.
+  constexpr double R_T = 75.0, short_mm = 0.05;
+  const double rho = 300.0, half = 50.0;
+  const Vec2 o(200.0 - std::sqrt(rho * rho - half * half), half);
+  const double a0 = std::atan2(-half, 200.0 - o.x()), a1 = -a0;
+  removal::WorkpieceSpec spec;
+  spec.part.segments = {Segment::line({0, 0}, {200, 0}), Segment::arc(o, rho, a0, a1 - a0),
+                        Segment::line({200, 100}, {0, 100}), Segment::line({0, 100}, {0, 0})};
+  spec.stock_mm = 0.13;
+  spec.wheel_radius_mm = R_T;
+  const double out = R_T + short_mm;
+  std::vector<Vec2> c;
+  auto run = [&](const Segment& s, double step) {
+    const int n = std::max(1, static_cast<int>(std::ceil(s.length_mm() / step)));
+    for (int k = c.empty() ? 0 : 1; k <= n; ++k) c.push_back(s.point_at(s.length_mm() * k / n));
+  };
+  run(Segment::line({-20, -out}, {200, -out}), 0.06);
+  run(Segment::line({200, -out}, Vec2(200, 0) + R_T * geometry::unit(-pi / 2 + 0.01)), 0.06);
+  run(Segment::arc({200, 0}, R_T, -pi / 2 + 0.01, a0 + pi / 2 - 0.01), 2.0);
+  run(Segment::arc(o, rho + R_T, a0, a1 - a0), 0.06);
+  run(Segment::arc({200, 100}, R_T, a1, pi / 2 - a1), 2.0);
+  run(Segment::line({200, 100 + out}, {-20, 100 + out}), 0.06);
+  struct Result {
+    removal::FinalShape shape;
+    FastEngineWork work;
+  };
+  auto grind = [&](bool local) {
+    auto e = make_fast_engine(build_workpiece(spec), {.local_tile_stock = local});
+    for (const Vec2& x : c) e->step(x, Vec2::Zero(), 1e-3);
+    Result r{e->finish(), {}};
+    r.work = fast_engine_work(*e);
+    return r;
+  };
+  const Result local = grind(true), whole = grind(false);
+  INFO("exact tiles " << local.work.finish_exact_tiles << ", of them local " << local.work.finish_local_tiles);
+  INFO("remaining " << local.shape.remaining_mm2 << " mm² (local) and " << whole.shape.remaining_mm2 << " mm² (whole)");
+  CHECK(local.work.finish_exact_tiles > 50);
+  CHECK(local.work.finish_local_tiles == local.work.finish_exact_tiles);
+  CHECK(whole.work.finish_local_tiles == 0);
+  // the 0.05 mm bands along the two straight edges, and the cut tips
+  CHECK(local.shape.remaining_mm2 > 2 * 180 * short_mm);
+  CHECK(std::abs(local.shape.remaining_mm2 - whole.shape.remaining_mm2) <= 1e-12 * whole.shape.remaining_mm2);
+  CHECK(local.shape.conservation_error_rel == Approx(whole.shape.conservation_error_rel).epsilon(1e-6));
+  // the same region: neither has a point the other lacks
+  const ExactRegion a = ExactRegion::from_rings(local.shape.remaining_rings);
+  const ExactRegion b = ExactRegion::from_rings(whole.shape.remaining_rings);
+  ExactRegion a_not_b = a, b_not_a = b;
+  a_not_b.difference(b);
+  b_not_a.difference(a);
+  CHECK(a_not_b.area() <= 1e-15);
+  CHECK(b_not_a.area() <= 1e-15);
 }
