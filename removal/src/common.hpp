@@ -358,6 +358,10 @@ class StockIndex {
   /// stock edge meets, so every point of it has the same answer (0 when not
   /// known).
   bool inside(const Vec2& p, double* clear) const;
+  /// Where p lies, exactly: −1 outside the stock, 0 on an edge, +1 inside
+  /// (by the parity of the edges a ray to +x crosses, with exact
+  /// orientation tests; the tree finds the edges that reach the ray).
+  int exact_side(const Vec2& p) const;
   const std::vector<Edge>& edges() const { return edges_; }
   /// The chains of consecutive ring edges among the given edge numbers
   /// (sorted in place), as their vertices in ring order: a whole ring comes

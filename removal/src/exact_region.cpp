@@ -11,8 +11,8 @@
 #include "exact_region.hpp"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
-#include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
@@ -141,26 +141,27 @@ ExactRegion ExactRegion::intersection_of(const ExactRegion& a, const ExactRegion
 }
 
 namespace {
-/// The closed polygon of an open chain: its points, then out along the ray
-/// from c through its last point to the box `far`, round far's boundary
-/// counter-clockwise (through its corners) to the ray through its first
-/// point, and back in to it.
-Polygon closed_far_outside(const Ring& chain, const Vec2& c, const Box& far) {
-  // where the ray from c through q leaves far, and its position along far's
+/// The closed polygon of an open chain: its points, then along `out_end`
+/// from its last point to the box `far`, round far's boundary
+/// counter-clockwise (through its corners) to where the ray along `out_start`
+/// from its first point meets far, and back in to that first point.
+/// std::nullopt if either ray meets `reach`.
+std::optional<Polygon> closed_far_outside(const Ring& chain, const Vec2& out_start, const Vec2& out_end,
+                                          const Box& far, const Box& reach) {
+  // where the ray from q along d leaves far, and its position along far's
   // boundary counted counter-clockwise from the corner (x1, y0): 0..4
-  auto exit = [&](const Vec2& q, double& pos) {
-    const Vec2 d = q - c;
+  auto exit = [&](const Vec2& q, const Vec2& d, double& pos) {
     const double w = far.x1 - far.x0, h = far.y1 - far.y0;
     double t = 1e300;
     int side = 0;  // 0 right, 1 top, 2 left, 3 bottom
     auto take = [&](double ts, int sd) {
       if (ts < t) t = ts, side = sd;
     };
-    if (d.x() > 0.0) take((far.x1 - c.x()) / d.x(), 0);
-    if (d.y() > 0.0) take((far.y1 - c.y()) / d.y(), 1);
-    if (d.x() < 0.0) take((far.x0 - c.x()) / d.x(), 2);
-    if (d.y() < 0.0) take((far.y0 - c.y()) / d.y(), 3);
-    const Vec2 e = c + t * d;
+    if (d.x() > 0.0) take((far.x1 - q.x()) / d.x(), 0);
+    if (d.y() > 0.0) take((far.y1 - q.y()) / d.y(), 1);
+    if (d.x() < 0.0) take((far.x0 - q.x()) / d.x(), 2);
+    if (d.y() < 0.0) take((far.y0 - q.y()) / d.y(), 3);
+    const Vec2 e = q + t * d;
     const double ex = std::clamp(e.x(), far.x0, far.x1), ey = std::clamp(e.y(), far.y0, far.y1);
     switch (side) {
       case 0: pos = (ey - far.y0) / h; return Vec2(far.x1, ey);
@@ -169,16 +170,21 @@ Polygon closed_far_outside(const Ring& chain, const Vec2& c, const Box& far) {
       default: pos = 3.0 + (ex - far.x0) / w; return Vec2(ex, far.y0);
     }
   };
+  if (out_start == Vec2::Zero() || out_end == Vec2::Zero()) return std::nullopt;
   const Vec2 corner[4] = {{far.x1, far.y1}, {far.x0, far.y1}, {far.x0, far.y0}, {far.x1, far.y0}};
-  Ring out(chain);
   double p_end = 0.0, p_start = 0.0;
-  out.push_back(exit(chain.back(), p_end));
-  const Vec2 back_in = exit(chain.front(), p_start);
+  const Vec2 leave = exit(chain.back(), out_end, p_end), back_in = exit(chain.front(), out_start, p_start);
+  if (segment_meets_box(chain.back(), leave, reach) || segment_meets_box(back_in, chain.front(), reach))
+    return std::nullopt;
+  Ring out(chain);
+  out.push_back(leave);
   if (p_start <= p_end) p_start += 4.0;
   // corner k (of the side ending at position k + 1) lies at position k + 1
   for (int k = static_cast<int>(std::floor(p_end)); k + 1 < p_start; ++k) out.push_back(corner[k % 4]);
   out.push_back(back_in);
-  return to_polygon(out);
+  Polygon p = to_polygon(out);
+  if (p.size() < 3 || !p.is_simple()) return std::nullopt;
+  return p;
 }
 }  // namespace
 
@@ -194,8 +200,18 @@ std::optional<ExactRegion> ExactRegion::chains_in_box(const std::vector<Ring>& c
     ExactRegion r;
     for (const Ring& ch : chains) {
       if (ch.size() < 2) continue;
-      Polygon p = ch.front() == ch.back() ? to_polygon(Ring(ch.begin(), ch.end() - 1)) : closed_far_outside(ch, c, far);
-      if (p.size() < 3 || !p.is_simple()) return std::nullopt;
+      std::optional<Polygon> closed;
+      if (ch.front() == ch.back()) {
+        closed = to_polygon(Ring(ch.begin(), ch.end() - 1));
+        if (closed->size() < 3 || !closed->is_simple()) return std::nullopt;
+      } else {
+        // on along the end edges, else away from reach's centre
+        const std::size_t n = ch.size();
+        closed = closed_far_outside(ch, ch[0] - ch[1], ch[n - 1] - ch[n - 2], far, reach);
+        if (!closed) closed = closed_far_outside(ch, ch[0] - c, ch[n - 1] - c, far, reach);
+        if (!closed) return std::nullopt;
+      }
+      Polygon& p = *closed;
       if (p.orientation() == CGAL::CLOCKWISE) p.reverse_orientation();
       PSet piece(p);
       piece.intersection(tile.impl_->set);
@@ -205,21 +221,10 @@ std::optional<ExactRegion> ExactRegion::chains_in_box(const std::vector<Ring>& c
   });
 }
 
-int ExactRegion::rings_side(const std::vector<Ring>& rings, const Vec2& p) {
-  return guarded("rings_side", [&] {
-    const Point q(p.x(), p.y());
-    bool inside = false;
-    std::vector<Point> pts;
-    for (const Ring& ring : rings) {
-      pts.clear();
-      for (const Vec2& v : ring) pts.emplace_back(v.x(), v.y());
-      if (pts.size() < 3) continue;
-      const CGAL::Bounded_side b = CGAL::bounded_side_2(pts.begin(), pts.end(), q, K());
-      if (b == CGAL::ON_BOUNDARY) return 0;
-      if (b == CGAL::ON_BOUNDED_SIDE) inside = !inside;
-    }
-    return inside ? 1 : -1;
-  });
+int exact_orientation(const Vec2& a, const Vec2& b, const Vec2& c) {
+  using P = CGAL::Epick::Point_2;
+  const CGAL::Orientation o = CGAL::orientation(P(a.x(), a.y()), P(b.x(), b.y()), P(c.x(), c.y()));
+  return o == CGAL::LEFT_TURN ? 1 : o == CGAL::RIGHT_TURN ? -1 : 0;
 }
 
 int ExactRegion::side(const Vec2& p) const {

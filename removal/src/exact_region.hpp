@@ -5,6 +5,7 @@
 // CGAL templates.
 #include <glassgrind/geometry/vec.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -39,6 +40,32 @@ struct Box {
   }
 };
 
+/// True if segment a–b has a point in box b (closed), by the slab method in
+/// doubles: for the closures of ExactRegion::chains_in_box, which must keep
+/// clear of a box 0.01 mm about the tile, far beyond this test's rounding.
+inline bool segment_meets_box(const Vec2& a, const Vec2& b, const Box& bx) {
+  double t0 = 0.0, t1 = 1.0;
+  const double d[2] = {b.x() - a.x(), b.y() - a.y()}, p[2] = {a.x(), a.y()};
+  const double lo[2] = {bx.x0, bx.y0}, hi[2] = {bx.x1, bx.y1};
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0.0) {
+      if (p[k] < lo[k] || p[k] > hi[k]) return false;
+      continue;
+    }
+    double ta = (lo[k] - p[k]) / d[k], tb = (hi[k] - p[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+/// The sign of the turn a → b → c: +1 left (counter-clockwise), −1 right,
+/// 0 collinear. Exact for any doubles (CGAL's filtered predicate: doubles
+/// first, exact arithmetic only when they cannot tell).
+int exact_orientation(const Vec2& a, const Vec2& b, const Vec2& c);
+
 /// A set of polygons with holes with exact (Epeck) coordinates. Every
 /// operation rethrows a kernel failure as std::runtime_error; the engines add
 /// the cycle and the position.
@@ -69,20 +96,17 @@ class ExactRegion {
   static ExactRegion intersection_of(const ExactRegion& a, const ExactRegion& b);
   /// The part of box t that an odd number of the chains enclose, each chain
   /// closed far outside `reach` (a box about t): an open chain, whose two
-  /// ends lie outside reach, by rays from reach's centre through its ends out
-  /// to a box about everything and round that box counter-clockwise; a chain
-  /// whose last point equals its first as it is. Up to complement within t,
+  /// ends lie outside reach, by rays from its ends out to a box about
+  /// everything and round that box counter-clockwise (the rays go on along
+  /// its end edges or, if that crosses the chain or reach, away from reach's
+  /// centre); a chain whose last point equals its first as it is. Up to complement within t,
   /// this is the region the rings the chains were cut from bound in t, if
   /// the chains hold every ring edge that meets reach (the rest of each ring
   /// and its closures lie outside reach, so they cross any ray from a point
   /// of t alike: their parity is one constant over t). Exact: the closures'
   /// vertices lie outside reach, the edges in t are the chains' own.
-  /// std::nullopt if a closed chain is not a simple polygon.
+  /// std::nullopt if neither closure of a chain is simple and clear of reach.
   static std::optional<ExactRegion> chains_in_box(const std::vector<Ring>& chains, const Box& t, const Box& reach);
-  /// Where p lies in the region the rings bound (each ring's interior
-  /// counted by parity, as outer rings and their holes): −1 outside, 0 on a
-  /// ring, +1 inside. Exact.
-  static int rings_side(const std::vector<Ring>& rings, const Vec2& p);
   /// Where p lies in this set: −1 outside, 0 on its boundary, +1 inside. Exact.
   int side(const Vec2& p) const;
 

@@ -501,11 +501,22 @@ class FastEngine final : public Engine {
       ++work_.finish_exact_tiles;
       ExactRegion reg = tile_stock(tb);
       if (reg.empty()) return;
-      for (int s : near)
-        for (const Ring& poly : sweeps[static_cast<std::size_t>(s)].polygons(finish_chord_mm, tb.inflated(0.01))) {
+      // the sweeps nearest the tile first, so the stock left shrinks fast;
+      // each only if it can reach what is left, and fine only about that
+      const Vec2 mid(0.5 * (tb.x0 + tb.x1), 0.5 * (tb.y0 + tb.y1));
+      std::sort(near.begin(), near.end(), [&](int a, int b) {
+        return sweeps[static_cast<std::size_t>(a)].core_distance(mid) < sweeps[static_cast<std::size_t>(b)].core_distance(mid);
+      });
+      for (int s : near) {
+        const Sweep& w = sweeps[static_cast<std::size_t>(s)];
+        const Box left = reg.bbox();
+        if (PathRecorder::core_box_distance(w, left) > w.rho + clear_tolerance_mm) continue;
+        for (const Ring& poly : w.polygons(finish_chord_mm, left.inflated(0.01))) {
           reg.difference(ExactRegion::polygon(poly));
           if (reg.empty()) break;
         }
+        if (reg.empty()) return;
+      }
       for (Ring& r : reg.rings()) out.push_back(std::move(r));
     };
     for (std::size_t k = 0; k < busy.size(); ++k) {
@@ -529,8 +540,8 @@ class FastEngine final : public Engine {
   /// with the whole stock, as an intersection with the whole stock's exact
   /// region does (28 ms a tile on the curtain wall's 30,000 edges, and its
   /// construction the first time). The chains' closures far outside the
-  /// tile fix the region up to complement; one exact point test of the
-  /// stock's rings settles which. Falls back to the whole stock where a
+  /// tile fix the region up to complement; one exact point test against
+  /// the stock edges settles which. Falls back to the whole stock where a
   /// closed chain is not simple.
   ExactRegion tile_stock(const Box& tb) {
     const Box reach = tb.inflated(tile_reach_mm);
@@ -544,7 +555,7 @@ class FastEngine final : public Engine {
       for (int k = 0; k < 16; ++k) {
         const Vec2 p(tb.x0 + (0.5 + 0.37 * std::sin(1.3 * k)) * (tb.x1 - tb.x0),
                      tb.y0 + (0.5 + 0.41 * std::cos(1.7 * k)) * (tb.y1 - tb.y0));
-        const int in_stock = ExactRegion::rings_side(wp_.stock_rings, p), in_local = local->side(p);
+        const int in_stock = stock_.exact_side(p), in_local = local->side(p);
         if (in_stock == 0 || in_local == 0) continue;
         ++work_.finish_local_tiles;
         if (in_stock == in_local) return std::move(*local);

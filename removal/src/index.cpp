@@ -231,6 +231,19 @@ std::vector<Ring> StockIndex::chains(std::vector<int>& ids) const {
   return out;
 }
 
+int StockIndex::exact_side(const Vec2& p) const {
+  bool inside = false, on = false;
+  tree_.query([&](const Box& b) { return b.x1 >= p.x() && b.y0 <= p.y() && b.y1 >= p.y(); }, [&](int i) {
+    const Edge& e = edges_[static_cast<std::size_t>(i)];
+    const int o = exact_orientation(e.a, e.b, p);
+    if (o == 0 && std::min(e.a.x(), e.b.x()) <= p.x() && p.x() <= std::max(e.a.x(), e.b.x())) on = true;
+    // the edge crosses the ray (half-open in y) right of p if p lies left
+    // of it directed upward
+    if ((e.a.y() > p.y()) != (e.b.y() > p.y()) && (e.b.y() > e.a.y() ? o > 0 : o < 0)) inside = !inside;
+  });
+  return on ? 0 : inside ? 1 : -1;
+}
+
 bool StockIndex::inside(const Vec2& p, double* clear) const {
   if (clear) *clear = 0.0;
   if (nx_ == 0) return false;

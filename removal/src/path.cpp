@@ -13,7 +13,9 @@ using geometry::unit;
 /// Appends points of the arc of circle (c, rad) from angle t0 to t1 (t1 > t0
 /// for CCW; t1 < t0 runs clockwise), the first and last exactly on the
 /// circle. Where the arc passes the box `focus` its chords have error <=
-/// fine; elsewhere they are coarse (0.2 rad).
+/// fine; elsewhere they are coarse (0.2 rad, and at most coarse_step_mm of
+/// arc: a coarse step that passes the focus is refined whole, and on the
+/// 700 mm arcs of a part 0.2 rad would be 1,900 fine vertices).
 ///
 /// The fine vertices sit on one grid of angles, 2π·j/N for the whole circle
 /// whatever the arc, at the equal-area radius (each chord wedge keeps its
@@ -22,6 +24,10 @@ using geometry::unit;
 /// translated circles (successive wheel positions) give translated ones: the
 /// polygon errors cancel between them instead of leaving slivers of
 /// ~chord × arc length where pieces meet at an angle.
+/// Longest arc (mm) of a coarse step of append_arc: the size of a finish
+/// tile, so the fine part of a polygon about a tile stays as long as the tile.
+constexpr double coarse_step_mm = 4.0;
+
 void append_arc(Ring& out, const Vec2& c, double rad, double t0, double t1, double fine,
                 const Box& focus, bool include_first) {
   const double span = t1 - t0;
@@ -30,7 +36,7 @@ void append_arc(Ring& out, const Vec2& c, double rad, double t0, double t1, doub
   const double fine_alpha = 2.0 * std::acos(std::max(-1.0, 1.0 - std::min(fine, rad) / rad));
   const double grid = two_pi / std::ceil(two_pi / fine_alpha);
   const double f = std::sqrt(grid / std::sin(grid));
-  const double coarse_alpha = std::max(fine_alpha, 0.2);
+  const double coarse_alpha = std::max(fine_alpha, std::min(0.2, coarse_step_mm / rad));
   const int ncoarse = std::max(1, static_cast<int>(std::ceil(total / coarse_alpha)));
   const double cstep = total / ncoarse;
   const double sag = rad * (1.0 - std::cos(0.5 * cstep)) + 1e-9;
