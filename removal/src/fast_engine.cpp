@@ -130,6 +130,48 @@ constexpr double annulus_margin_mm = 1e-7;
 /// region of the cycles until the next refresh (far above rounding).
 constexpr double piece_reach_margin_mm = 1e-6;
 
+/// A swept region's polygon clipped to box bx where it is convex (a
+/// stadium, a disc, a sector), by Sutherland–Hodgman in doubles; a
+/// non-convex one (an annular sector) as it is. The polygon is itself a
+/// 1e-5 mm chord approximation of the swept region, and the clipped one is
+/// the same inside bx (its new edges, from rounded crossings with bx's
+/// sides, depart from the old ones by ~1e-13 mm); what is subtracted from a
+/// tile's stock only matters where the stock is, inside bx, and an overlay
+/// costs by its vertices: a cap refined about a tile has hundreds.
+Ring clip_convex(const Ring& poly, const Box& bx) {
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[(i + 1) % n];
+    const Vec2& c = poly[(i + 2) % n];
+    if (cross(b - a, c - b) < 0.0) return poly;  // a reflex turn: not convex (CCW rings)
+  }
+  Ring cur = poly, next;
+  // keep the side of each box edge where k·x <= v (k = ±1 on axis `axis`)
+  auto clip = [&](int axis, double sign, double v) {
+    next.clear();
+    auto inside = [&](const Vec2& p) { return sign * p[axis] <= sign * v; };
+    for (std::size_t i = 0; i < cur.size(); ++i) {
+      const Vec2& a = cur[i];
+      const Vec2& b = cur[(i + 1) % cur.size()];
+      const bool ia = inside(a), ib = inside(b);
+      if (ia) next.push_back(a);
+      if (ia != ib) {
+        const double t = (v - a[axis]) / (b[axis] - a[axis]);
+        Vec2 x = a + t * (b - a);
+        x[axis] = v;
+        next.push_back(x);
+      }
+    }
+    std::swap(cur, next);
+  };
+  clip(0, 1.0, bx.x1);
+  clip(0, -1.0, bx.x0);
+  clip(1, 1.0, bx.y1);
+  clip(1, -1.0, bx.y0);
+  return cur;
+}
+
 /// Liang–Barsky clip of segment a–b to box b; false if outside.
 bool clip_to_box(Vec2& a, Vec2& b, const Box& bx) {
   double t0 = 0.0, t1 = 1.0;
@@ -511,8 +553,11 @@ class FastEngine final : public Engine {
         const Sweep& w = sweeps[static_cast<std::size_t>(s)];
         const Box left = reg.bbox();
         if (PathRecorder::core_box_distance(w, left) > w.rho + clear_tolerance_mm) continue;
-        for (const Ring& poly : w.polygons(finish_chord_mm, left.inflated(0.01))) {
-          reg.difference(ExactRegion::polygon(poly));
+        const Box focus = left.inflated(0.01);
+        for (const Ring& poly : w.polygons(finish_chord_mm, focus)) {
+          const Ring piece = clip_convex(poly, focus);
+          if (piece.size() < 3) continue;
+          reg.difference(ExactRegion::polygon(piece));
           if (reg.empty()) break;
         }
         if (reg.empty()) return;
