@@ -18,6 +18,8 @@
 #include <glassgrind/planner/plan.hpp>
 #include <glassgrind/sim/run.hpp>
 
+#include "shapes.hpp"
+
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -32,14 +34,7 @@ using geometry::Vec2;
 
 namespace {
 
-Contour chord_circle(int n) {
-  const double r = 0.5 * n;
-  Contour c;
-  for (int i = 0; i < n; ++i)
-    c.segments.push_back(Segment::line(r * geometry::unit(2.0 * geometry::pi * i / n),
-                                       r * geometry::unit(2.0 * geometry::pi * (i + 1) / n)));
-  return c;
-}
+using shapes::chord_circle;
 
 Contour split_rectangle(int n) {
   const double w = 1000.0, h = 600.0;
