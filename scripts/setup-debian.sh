@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
-  libdxflib-dev libbenchmark-dev
+  libdxflib-dev libbenchmark-dev libzstd-dev
 )
 missing=()
 for p in "${packages[@]}"; do

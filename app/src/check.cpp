@@ -118,7 +118,7 @@ ScenarioCheck check_scenario(const Scenario& sc, bool update, const std::optiona
   out.file = sc.file;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    const ScenarioResult result = run_scenario(sc);
+    ScenarioResult result = run_scenario(sc, {}, report_dir ? std::optional(samples) : std::nullopt);
     if (sc.expect_error) {
       out.rows.push_back({"error", fmt::format("error containing \"{}\"", *sc.expect_error), "no error", false});
     } else {
@@ -126,7 +126,10 @@ ScenarioCheck check_scenario(const Scenario& sc, bool update, const std::optiona
       out.rows = evaluate_expectations(sc, result.report, &measured);
       if (update) update_expectations(sc, measured);
     }
-    if (report_dir) write_report(result, *report_dir, true, out.rows, samples);
+    if (report_dir) {
+      for (auto& r : result.runs) round_to_table_precision(r.result);  // pages as render redraws them
+      write_report(result, *report_dir, true, out.rows, samples);
+    }
   } catch (const Error& e) {
     if (sc.expect_error) {
       const bool ok = std::string(e.what()).find(*sc.expect_error) != std::string::npos;

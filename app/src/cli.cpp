@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -67,7 +68,51 @@ struct ProcessOptions {
   }
 };
 
+/// Blocks up to this size come from malloc's heap, not from mmap (bytes):
+/// the pages' 9 MB images and canvases, the tables' buffers, the sample
+/// arrays of a run (~1 MB each).
+constexpr int malloc_mmap_threshold_bytes = 32 << 20;
+/// Free memory malloc keeps at the top of its heap instead of returning it
+/// to the system (bytes).
+constexpr int malloc_trim_threshold_bytes = 256 << 20;
+
+/// A freed block is reused, not unmapped. By default glibc mmaps every block
+/// of at least its (adaptive) threshold and unmaps it when freed, so each
+/// page image, each table's output, each run's arrays is fresh memory, and
+/// the first touch of every 4 KiB page faults (on this VM ~10 µs each: a
+/// quarter of simulate's time went to page faults). Freed memory then stays
+/// with the process until it exits, which a command can afford.
+void keep_freed_memory() {
+  ::mallopt(M_MMAP_THRESHOLD, malloc_mmap_threshold_bytes);
+  ::mallopt(M_TRIM_THRESHOLD, malloc_trim_threshold_bytes);
+}
+
 bool is_scenario(const fs::path& p) { return p.extension() == ".toml"; }
+
+/// The --samples option of the commands that write report folders.
+CLI::Option* add_samples_option(CLI::App& cmd, std::string& text) {
+  const CLI::Validator selection(
+      [](std::string& value) {
+        try {
+          (void)parse_sample_selection(value);
+          return std::string();
+        } catch (const Error& e) {
+          std::string m = e.message();  // CLI11 names the option itself
+          constexpr std::string_view own = "--samples ";
+          if (m.rfind(own, 0) == 0) m.erase(0, own.size());
+          return m;
+        }
+      },
+      "all|every=N|none", "sample selection");
+  return cmd
+      .add_option("--samples", text,
+                  "which interpolation cycles the report's samples*.csv.zst hold: all, every=N (every Nth cycle "
+                  "plus the first and the last; N from 1 to 1000000) or none (no samples file: report.json says "
+                  "so; the pages are still drawn from every cycle, but `render` can then redraw only path, "
+                  "radii and deviation)")
+      ->capture_default_str()
+      ->check(selection);
+}
 
 /// This program's own file, to run check's scenarios in child processes.
 std::string self_executable() {
@@ -122,6 +167,7 @@ class ProgressBar {
 }  // namespace
 
 int run_cli(int argc, char** argv) {
+  keep_freed_memory();
   CLI::App app{"glassgrind: arc-spline corner planning and material-removal simulation for flat-glass edge "
                "grinding (Ren et al. 2017). Lengths in mm, feeds in mm/min, accelerations in mm/s^2."};
   app.require_subcommand(1);
@@ -154,6 +200,8 @@ int run_cli(int argc, char** argv) {
   sim_cmd->add_option("--engine", sim_engine, "removal engine: fast | reference (default: the scenario's)")
       ->check(CLI::IsMember({"fast", "reference"}));
   sim_cmd->add_flag("--no-pages", no_pages, "skip the PNG pages");
+  std::string sim_samples = "all";
+  add_samples_option(*sim_cmd, sim_samples);
   sim_cmd->add_flag("-q,--quiet", quiet, "no progress bar");
 
   // render
@@ -176,6 +224,8 @@ int run_cli(int argc, char** argv) {
   check_cmd->add_option("--reports", report_root,
                          "write each scenario's report folder below this folder (a folder per scenario name; "
                          "only empty folders and earlier reports are replaced)");
+  std::string check_samples = "all";
+  add_samples_option(*check_cmd, check_samples)->description("with --reports: which cycles the samples files hold (all, every=N, none)");
   check_cmd->add_option("--timeout", co.timeout_s, "seconds a scenario may run before it counts as failed (0: no limit)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -190,6 +240,8 @@ int run_cli(int argc, char** argv) {
   one_cmd->add_flag("--update", one_opts.update);
   one_cmd->add_option("--filter", one_opts.filter);
   one_cmd->add_option("--reports", one_reports);
+  std::string one_samples = "all";
+  one_cmd->add_option("--samples", one_samples);
 
   try {
     app.parse(argc, argv);
@@ -264,14 +316,18 @@ int run_cli(int argc, char** argv) {
     check_replaceable_folder(sim_output, report_folder_kind());
     if (sim_engine == "reference") sc.engine = removal::EngineKind::reference;
     if (sim_engine == "fast") sc.engine = removal::EngineKind::fast;
+    const SampleSelection samples = parse_sample_selection(sim_samples);
     ScenarioResult result;
     {
       ProgressBar bar(!quiet);
-      result = run_scenario(sc, bar.callback());
+      // the tables are encoded as each strategy finishes, while the others run
+      result = run_scenario(sc, bar.callback(), samples);
     }
     for (const auto& n : result.notes) std::cerr << "note: " << n << "\n";
     const auto rows = evaluate_expectations(sc, result.report);
-    write_report(result, sim_output, !no_pages, rows);
+    // the pages are then drawn from what the tables hold: `render` redraws them byte for byte
+    for (auto& r : result.runs) round_to_table_precision(r.result);
+    write_report(result, sim_output, !no_pages, rows, samples);
     const auto& primary = result.runs.front();
     print_corner_table(primary.result.path, std::cout);
     const auto& k = primary.result.kinematics;
@@ -287,12 +343,13 @@ int run_cli(int argc, char** argv) {
   }
   if (*render_cmd) {
     const fs::path out = render_output.empty() ? fs::path(render_input) : fs::path(render_output);
-    render_report_dir(render_input, out);
+    for (const auto& n : render_report_dir(render_input, out)) std::cerr << "note: " << n << "\n";
     std::cout << "pages written to " << out.string() << "\n";
     return 0;
   }
   if (*one_cmd) {
     if (!one_reports.empty()) one_opts.report_root = one_reports;
+    one_opts.samples = parse_sample_selection(one_samples);
     std::cout << check_file_json(one_file, one_opts) << std::flush;
     return 0;
   }
@@ -309,6 +366,7 @@ int run_cli(int argc, char** argv) {
     }
     if (!junit.empty()) co.junit = junit;
     if (!report_root.empty()) co.report_root = report_root;
+    co.samples = parse_sample_selection(check_samples);
     return run_check(co, std::cout) == 0 ? 0 : 1;
   }
   return 0;

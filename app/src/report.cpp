@@ -3,6 +3,9 @@
 #include <glassgrind/app/report.hpp>
 #include <glassgrind/geometry/vec.hpp>
 
+#include "parallel.hpp"
+#include "samples_io.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -533,9 +536,7 @@ json report_json(const ReportMeta& meta, const std::vector<NamedRun>& runs) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& nr = runs[i];
     doc["strategies"].push_back(nr.name);
-    json run = run_json(nr.result);
-    run["files"] = {{"samples", samples_file_name(runs, i)}, {"deviation", deviation_file_name(runs, i)}};
-    doc["runs"][nr.name] = std::move(run);
+    doc["runs"][nr.name] = run_json(nr.result);
     const double machining = nr.result.kinematics.cycle_time_s;
     const double wall = nr.result.wall_time_removal_s;
     timing["runs"][nr.name] = {{"removal_wall_time_s", wall},
@@ -545,137 +546,43 @@ json report_json(const ReportMeta& meta, const std::vector<NamedRun>& runs) {
   return doc;
 }
 
-std::string samples_file_name(const std::vector<NamedRun>& runs, std::size_t i) {
-  return i == 0 ? "samples.csv" : fmt::format("samples-{}.csv", runs[i].name);
-}
-std::string deviation_file_name(const std::vector<NamedRun>& runs, std::size_t i) {
-  return i == 0 ? "deviation.csv" : fmt::format("deviation-{}.csv", runs[i].name);
-}
-
-namespace {
-constexpr const char* samples_header =
-    "t_s,s_mm,x_mm,y_mm,speed_mm_per_s,vx_mm_per_s,vy_mm_per_s,ax_mm_per_s2,ay_mm_per_s2,"
-    "jx_mm_per_s3,jy_mm_per_s3,vx_fd_mm_per_s,vy_fd_mm_per_s,ax_fd_mm_per_s2,ay_fd_mm_per_s2,"
-    "jx_fd_mm_per_s3,jy_fd_mm_per_s3,move,corner,phase,removed_area_mm2,h_eq_mm,q_w_mm2_per_s,"
-    "volume_rate_mm3_per_s,a_e_mm,contact_arc_mm,tip_distance_mm,tip_clearance_mm,nearest_tip,overcut_mm";
-constexpr int samples_columns = 30;
-constexpr const char* deviation_header = "s_mm,x_mm,y_mm,undercut_mm,overcut_mm";
-}  // namespace
-
-std::string samples_csv(const sim::RunResult& r) {
-  const auto& s = r.samples;
-  const bool rm = r.metrics.size() == s.size();
-  const double period = r.path.params.machine.period_s;
-  const double thickness = r.path.params.process.glass_thickness_mm;
-  fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "{}\n", samples_header);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                   s.t_s[i], s.s_mm[i], s.x_mm[i], s.y_mm[i], s.speed_mm_per_s[i], s.vx_mm_per_s[i],
-                   s.vy_mm_per_s[i], s.ax_mm_per_s2[i], s.ay_mm_per_s2[i], s.jx_mm_per_s3[i], s.jy_mm_per_s3[i],
-                   s.vx_fd_mm_per_s[i], s.vy_fd_mm_per_s[i], s.ax_fd_mm_per_s2[i], s.ay_fd_mm_per_s2[i],
-                   s.jx_fd_mm_per_s3[i], s.jy_fd_mm_per_s3[i], s.move[i], s.corner[i] >= 0 ? s.corner[i] + 1 : 0,
-                   planner::to_string(s.phase[i]));
-    if (rm) {
-      const auto& m = r.metrics[i];
-      const double q_w = m.removed_area_mm2 / period;
-      fmt::format_to(std::back_inserter(out), ",{},{},{},{},{},{},{},{},{},{}\n", m.removed_area_mm2, m.h_eq_mm,
-                     q_w, q_w * thickness, m.a_e_mm, m.contact_arc_mm, m.tip_distance_mm, m.tip_clearance_mm,
-                     m.nearest_tip, m.overcut_mm);
-    } else {
-      fmt::format_to(std::back_inserter(out), ",,,,,,,,,,\n");
-    }
-  }
-  return fmt::to_string(out);
-}
-
-std::string deviation_csv(const sim::RunResult& r) {
-  fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "{}\n", deviation_header);
-  for (const auto& d : r.shape.deviation)
-    fmt::format_to(std::back_inserter(out), "{},{},{},{},{}\n", d.s_mm, d.p.x(), d.p.y(), d.undercut_mm,
-                   d.overcut_mm);
-  return fmt::to_string(out);
-}
-
 namespace {
 
-/// Splits one CSV line into fields (no quoting: the files hold numbers and names).
-void split(std::string_view line, std::vector<std::string_view>& out) {
-  out.clear();
-  std::size_t start = 0;
-  for (std::size_t i = 0; i <= line.size(); ++i)
-    if (i == line.size() || line[i] == ',') {
-      out.push_back(line.substr(start, i - start));
-      start = i + 1;
-    }
-}
-
-double parse_double(std::string_view f, const fs::path& file, int line, int col) {
-  if (f.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const std::string t(f);
-  if (t == "nan" || t == "-nan") return std::numeric_limits<double>::quiet_NaN();
-  if (t == "inf") return std::numeric_limits<double>::infinity();
-  if (t == "-inf") return -std::numeric_limits<double>::infinity();
-  double v = 0.0;
-  const auto [p, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
-  if (ec != std::errc() || p != f.data() + f.size())
-    throw Error(fmt::format("not a number: '{}'", t), {file.string(), line, col});
-  return v;
-}
-
-/// An integer field in [lo, hi]; `what` names it for the message.
-int parse_int(std::string_view f, const fs::path& file, int line, int col, long long lo, long long hi,
-              std::string_view what) {
-  long long v = 0;
-  const auto [p, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
-  if (f.empty() || ec != std::errc() || p != f.data() + f.size())
-    throw Error(fmt::format("{}: not an integer: '{}'", what, f), {file.string(), line, col});
-  if (v < lo || v > hi)
-    throw Error(fmt::format("{} {} is out of range: it must lie in [{}, {}] for this report", what, v, lo, hi),
-                {file.string(), line, col});
-  return static_cast<int>(v);
-}
-
-template <class Row>
-void read_csv(const fs::path& file, const char* header, int columns, Row row) {
-  const std::string text = read_file(file);
-  std::vector<std::string_view> f;
-  int line_no = 0;
-  std::size_t pos = 0;
-  if (text.empty()) throw Error("empty file: expected the CSV header", {file.string(), 1, 1});
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + pos, end - pos);
-    pos = end + 1;
-    if (line_no == std::numeric_limits<int>::max()) throw Error("too many lines", {file.string(), line_no, 1});
-    ++line_no;
-    if (line_no == 1) {
-      if (line != header) throw Error("unexpected CSV header", {file.string(), 1, 1});
-      continue;
-    }
-    if (line.empty()) continue;
-    split(line, f);
-    if (static_cast<int>(f.size()) != columns)
-      throw Error(fmt::format("expected {} fields, found {}", columns, f.size()), {file.string(), line_no, 1});
-    row(f, line_no);
-  }
-}
-
-/// The name of a CSV file of the report: a plain file name in the report
-/// folder (no folder part, no way out of the folder), ending in .csv.
-std::string csv_file_name(const Field& f) {
+/// The name of a table file of the report: a plain file name in the report
+/// folder (no folder part, no way out of the folder), ending in .csv.zst (a
+/// plain .csv in schema version 1).
+std::string table_file_name(const Field& f, bool compressed) {
   const std::string name = f.string();
+  const std::string_view ext = compressed ? ".csv.zst" : ".csv";
   const bool plain = !name.empty() && name != "." && name != ".." &&
                      name.find_first_of(std::string_view("/\0", 2)) == std::string::npos;
-  if (!plain || name.size() < 5 || name.compare(name.size() - 4, 4, ".csv") != 0)
-    f.fail(fmt::format("'{}' is not the name of a .csv file in the report folder", name));
+  if (!plain || name.size() <= ext.size() || name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
+    f.fail(fmt::format("'{}' is not the name of a {} file in the report folder", name, ext));
   return name;
 }
 
-/// One run of report.json (runs.<name>) and its CSV files.
-sim::RunResult read_run(const Field& rj, const fs::path& dir) {
+/// Where the table files.<key> is and what report.json declares of it: its
+/// decompressed size, bounded by read_file's limit on any input, and its
+/// rows, bounded by what fits in that size.
+detail::TableSource table_source(const Field& files, const std::string& key, const fs::path& dir, int version) {
+  detail::TableSource src;
+  src.compressed = version >= 2;
+  src.file = dir / table_file_name(files.at(key), src.compressed);
+  if (src.compressed) {
+    src.max_csv_bytes = static_cast<std::size_t>(files.at(key + "_csv_bytes")
+                                                     .integer(0, static_cast<long long>(max_input_file_bytes),
+                                                              "the length of the decompressed text (bytes)"));
+    const int columns = key == "samples" ? detail::samples_columns : detail::deviation_columns;
+    src.rows = static_cast<std::size_t>(files.at(key + "_rows").integer(
+        0, static_cast<long long>(src.max_csv_bytes / static_cast<std::size_t>(columns)),
+        "a number of rows (each takes at least a byte per column)"));
+  }
+  return src;
+}
+
+/// One run of report.json (runs.<name>) as far as report.json holds it;
+/// read_tables reads its tables.
+sim::RunResult read_run(const Field& rj) {
   sim::RunResult r;
   const Field path = rj.at("path");
   r.path.params = to_params(path.at("params"));
@@ -691,13 +598,11 @@ sim::RunResult read_run(const Field& rj, const fs::path& dir) {
   for (const Field& seg : segments) r.path.part.segments.push_back(to_segment(seg));
   for (const Field& m : moves) r.path.moves.push_back(to_move(m, n_corners, n_segments));
   // Corners are filed under their number: ids 1..n, each once.
-  int n_convex = 0;
   for (const auto& [key, c] : corners) {
     planner::CornerRecord rec = to_corner(c, n_corners, n_moves);
     if (key != std::to_string(rec.id))
       c.at("id").fail(fmt::format("corner {} is filed under the key '{}'", rec.id, key));
     const int idx = rec.id - 1;
-    n_convex += rec.convexity == planner::Convexity::convex ? 1 : 0;
     r.path.corners.push_back(std::move(rec));
     // corner summaries back into their structs
     if (c.has("kinematics")) {
@@ -789,66 +694,40 @@ sim::RunResult read_run(const Field& rj, const fs::path& dir) {
   r.shape.part_polygon = to_polygon(shape.at("part_polygon"));
   r.shape.blank_polygon = to_polygon(shape.at("blank_polygon"));
   for (const Field& ring : shape.at("remaining_rings").elements()) r.shape.remaining_rings.push_back(to_polygon(ring));
-  const bool with_removal = sm.at("removal").boolean();
-
-  const Field files = rj.at("files");
-  const fs::path sf = dir / csv_file_name(files.at("samples"));
-  const fs::path df = dir / csv_file_name(files.at("deviation"));
-  auto& s = r.samples;
-  read_csv(sf, samples_header, samples_columns, [&](const std::vector<std::string_view>& f, int ln) {
-    auto d = [&](int c) { return parse_double(f[static_cast<std::size_t>(c)], sf, ln, c + 1); };
-    s.t_s.push_back(d(0));
-    s.s_mm.push_back(d(1));
-    s.x_mm.push_back(d(2));
-    s.y_mm.push_back(d(3));
-    s.speed_mm_per_s.push_back(d(4));
-    s.vx_mm_per_s.push_back(d(5));
-    s.vy_mm_per_s.push_back(d(6));
-    s.ax_mm_per_s2.push_back(d(7));
-    s.ay_mm_per_s2.push_back(d(8));
-    s.jx_mm_per_s3.push_back(d(9));
-    s.jy_mm_per_s3.push_back(d(10));
-    s.vx_fd_mm_per_s.push_back(d(11));
-    s.vy_fd_mm_per_s.push_back(d(12));
-    s.ax_fd_mm_per_s2.push_back(d(13));
-    s.ay_fd_mm_per_s2.push_back(d(14));
-    s.jx_fd_mm_per_s3.push_back(d(15));
-    s.jy_fd_mm_per_s3.push_back(d(16));
-    s.move.push_back(parse_int(f[17], sf, ln, 18, 0, n_moves - 1, "move"));
-    s.corner.push_back(parse_int(f[18], sf, ln, 19, 0, n_corners, "corner (1-based, 0 = none)") - 1);
-    planner::Phase phase{};
-    if (!find_enum(f[19], all_phases, phase))
-      throw Error(fmt::format("unknown phase '{}'", f[19]), {sf.string(), ln, 20});
-    s.phase.push_back(phase);
-    if (with_removal) {
-      removal::CycleMetrics m;
-      m.removed_area_mm2 = d(20);
-      m.h_eq_mm = d(21);
-      m.a_e_mm = d(24);
-      m.contact_arc_mm = d(25);
-      m.tip_distance_mm = d(26);
-      m.tip_clearance_mm = d(27);
-      // an index into the convex corner tips; empty with the other metrics
-      m.nearest_tip = f[28].empty() ? -1 : parse_int(f[28], sf, ln, 29, -1, n_convex - 1, "nearest_tip");
-      m.overcut_mm = d(29);
-      r.metrics.push_back(m);
-    }
-  });
-  read_csv(df, deviation_header, 5, [&](const std::vector<std::string_view>& f, int ln) {
-    auto d = [&](int c) { return parse_double(f[static_cast<std::size_t>(c)], df, ln, c + 1); };
-    removal::DeviationSample x;
-    x.s_mm = d(0);
-    x.p = Vec2(d(1), d(2));
-    x.undercut_mm = d(3);
-    x.overcut_mm = d(4);
-    r.shape.deviation.push_back(x);
-  });
   return r;
+}
+
+/// The tables of the run rj (its samples, unless none were written, and its
+/// deviation) into r; returns which cycles the samples hold.
+SampleSelection read_tables(const Field& rj, const fs::path& dir, int version, sim::RunResult& r) {
+  const Field files = rj.at("files");
+  detail::SampleBounds b;
+  b.n_moves = static_cast<int>(r.path.moves.size());
+  b.n_corners = static_cast<int>(r.path.corners.size());
+  b.n_convex = static_cast<int>(std::count_if(r.path.corners.begin(), r.path.corners.end(), [](const auto& c) {
+    return c.convexity == planner::Convexity::convex;
+  }));
+  b.with_removal = rj.at("summary").at("removal").boolean();
+  SampleSelection sel;
+  if (version >= 2) {
+    const Field every = files.at("samples_every");
+    const int n = every.integer(0, static_cast<long long>(max_sample_stride), "the stride of the samples (0: none)");
+    const bool none = files.at("samples").raw().is_null();
+    if (none != (n == 0))
+      every.fail(fmt::format("is {} but files.samples is {}: a file is written exactly when the stride is not 0", n,
+                             none ? "null" : "a file"));
+    if (n == 0) sel.mode = SampleSelection::Mode::none;
+    if (n >= 2) sel.mode = SampleSelection::Mode::every, sel.every = static_cast<std::size_t>(n);
+  }
+  if (sel.mode != SampleSelection::Mode::none)
+    detail::read_samples_table(table_source(files, "samples", dir, version), b, r);
+  detail::read_deviation_table(table_source(files, "deviation", dir, version), r.shape);
+  return sel;
 }
 
 }  // namespace
 
-LoadedReport load_report(const fs::path& dir) {
+LoadedReport load_report(const fs::path& dir, const RunRead& on_run_read) {
   const fs::path jf = dir / "report.json";
   const SourceLocation where{jf.string(), 0, 0};
   LoadedReport out;
@@ -865,10 +744,13 @@ LoadedReport load_report(const fs::path& dir) {
     if (schema == j.end() || !schema->is_string() || schema->get<std::string>() != report_schema_name)
       throw Error(fmt::format("not a glassgrind report (schema is not '{}')", report_schema_name), where);
     const auto version = j.find("schema_version");
-    if (version == j.end() || !version->is_number_integer() || *version != report_schema_version)
-      throw Error(fmt::format("report schema version {} is not supported (this build reads version {})",
-                              version == j.end() ? std::string("(none)") : version->dump(), report_schema_version),
+    if (version == j.end() || !version->is_number_integer() || *version < oldest_report_schema_version ||
+        *version > report_schema_version)
+      throw Error(fmt::format("report schema version {} is not supported (this build reads versions {} to {})",
+                              version == j.end() ? std::string("(none)") : version->dump(),
+                              oldest_report_schema_version, report_schema_version),
                   where);
+    const int v = version->get<int>();
     const Field doc(j, "", jf);
     // what render takes from the document itself
     if (doc.has("scenario")) (void)doc.at("scenario").string();
@@ -880,12 +762,22 @@ LoadedReport load_report(const fs::path& dir) {
         (void)e.at("pass").boolean();
       }
     const Field runs = doc.at("runs");
+    std::vector<Field> run_fields;
     for (const Field& name_f : doc.at("strategies").elements()) {
       NamedRun nr;
       nr.name = name_f.string();
-      nr.result = read_run(runs.at(nr.name), dir);
+      run_fields.push_back(runs.at(nr.name));
+      nr.result = read_run(run_fields.back());
       out.runs.push_back(std::move(nr));
     }
+    // The tables are most of the work and independent: one thread a run, up
+    // to the cores there are (report.json is only read, which is safe from
+    // several threads). The first failing run's Error is the one thrown.
+    out.samples.resize(out.runs.size());
+    detail::parallel_for(out.runs.size(), [&](std::size_t i, const detail::ParallelStop&) {
+      out.samples[i] = read_tables(run_fields[i], dir, v, out.runs[i].result);
+      if (on_run_read) on_run_read(out, i);
+    });
   } catch (const json::exception& e) {
     // not expected: every access above checks its type first
     throw Error(fmt::format("report.json does not follow schema version {}: {}", report_schema_version, e.what()),

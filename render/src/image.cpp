@@ -67,8 +67,11 @@ Rgb corner_color(int corner_id) {
 std::vector<std::uint8_t> encode_png(const Image& image) {
   check(image, "encode_png");
   std::vector<std::uint8_t> bytes;
-  const std::vector<int> params{cv::IMWRITE_PNG_COMPRESSION, png_compression_level,
-                                cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT};
+  // no IMWRITE_PNG_COMPRESSION: that is what selects the SUB filter and zlib
+  // level 1 (= png_compression_level) in OpenCV's encoder; the strategy is
+  // zlib's default (OpenCV's own default, RLE, is 1.7x larger here)
+  static_assert(png_compression_level == 1, "OpenCV's filter-SUB path always uses zlib level 1");
+  const std::vector<int> params{cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT};
   if (!cv::imencode(".png", bgr_of(image), bytes, params)) throw Error("encode_png: PNG encoding failed");
   return bytes;
 }

@@ -43,11 +43,13 @@ foreach(name fuzz_scenario fuzz_discovery)
   target_link_libraries(${name} PRIVATE glassgrind::planner)
 endforeach()
 
-# The report reader (report.cpp, with read_file from files.cpp) is compiled in
-# and instrumented with nlohmann-json; sim and removal (uninstrumented) give
-# the types it fills and the names it writes.
-glassgrind_fuzz_target(fuzz_report fuzz_report.cpp "${app_src}/report.cpp" "${app_src}/files.cpp")
+# The report reader (report.cpp and its table codec samples_io.cpp, with
+# read_file from files.cpp) is compiled in and instrumented with nlohmann-json;
+# sim and removal (uninstrumented) give the types it fills and the names it
+# writes; zstd (uninstrumented) decompresses the tables.
+glassgrind_fuzz_target(fuzz_report fuzz_report.cpp "${app_src}/report.cpp" "${app_src}/samples_io.cpp"
+  "${app_src}/files.cpp")
 target_include_directories(fuzz_report PRIVATE "${PROJECT_SOURCE_DIR}/app/include")
-target_link_libraries(fuzz_report PRIVATE glassgrind::sim nlohmann_json::nlohmann_json)
+target_link_libraries(fuzz_report PRIVATE glassgrind::sim nlohmann_json::nlohmann_json ${GLASSGRIND_ZSTD})
 
 add_custom_target(fuzz_all DEPENDS fuzz_gcode fuzz_dxf fuzz_scenario fuzz_report fuzz_discovery)

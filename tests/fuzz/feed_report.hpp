@@ -9,28 +9,49 @@
 //
 // The input is a report folder. The text up to the first line
 // "=== NAME" is report.json; each such line starts the file NAME of the folder
-// (samples.csv, deviation-pivot.csv, ...), up to the next one:
+// (samples.csv.zst, deviation-pivot.csv, ...), up to the next one. A line
+// "=== NAME zstd" writes its text compressed (one zstd frame), so that the
+// fuzzer mutates readable CSV that reaches the parser through the
+// decompressor; without "zstd" the bytes are written as they stand, so raw
+// (truncated, corrupt, bomb) frames are fuzzed too:
 //
-//   {"schema": "glassgrind-report", ...}
-//   === samples.csv
+//   {"schema": "glassgrind-report", "schema_version": 2, ...}
+//   === samples.csv.zst zstd
 //   t_s,s_mm,...
-//   === deviation.csv
+//   === deviation.csv.zst zstd
 //   s_mm,x_mm,y_mm,undercut_mm,overcut_mm
 #include "scratch.hpp"
 
 #include <glassgrind/app/report.hpp>
 #include <glassgrind/geometry/error.hpp>
 
+#include <zstd.h>
+
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace glassgrind::fuzz {
+
+/// text as one zstd frame (level 1, with the content size and a checksum, as
+/// the report writer makes them).
+inline std::string zstd_frame(std::string_view text) {
+  std::string out(ZSTD_compressBound(text.size()), '\0');
+  ZSTD_CCtx* c = ZSTD_createCCtx();
+  ZSTD_CCtx_setParameter(c, ZSTD_c_compressionLevel, 1);
+  ZSTD_CCtx_setParameter(c, ZSTD_c_checksumFlag, 1);
+  const std::size_t n = ZSTD_compress2(c, out.data(), out.size(), text.data(), text.size());
+  ZSTD_freeCCtx(c);
+  out.resize(ZSTD_isError(n) ? 0 : n);
+  return out;
+}
 
 /// Writes one fuzz input as the report folder dir (emptied first); see the
 /// format at the top. Section names other than [A-Za-z0-9._-]{1,64} (and "."
 /// or "..") are skipped with their content.
 inline void write_report_input(std::string_view data, const std::filesystem::path& dir) {
   constexpr std::string_view mark = "\n=== ";
+  constexpr std::string_view compressed = " zstd";
   constexpr std::size_t max_files = 8;
   detail::clear_folder(dir);
   std::size_t end = data.find(mark);
@@ -38,8 +59,10 @@ inline void write_report_input(std::string_view data, const std::filesystem::pat
   for (std::size_t files = 0; end != std::string_view::npos && files < max_files; ++files) {
     const std::size_t name_at = end + mark.size();
     const std::size_t eol = data.find('\n', name_at);
-    const std::string_view name =
+    std::string_view name =
         data.substr(name_at, eol == std::string_view::npos ? std::string_view::npos : eol - name_at);
+    const bool zstd = name.size() > compressed.size() && name.substr(name.size() - compressed.size()) == compressed;
+    if (zstd) name.remove_suffix(compressed.size());
     const std::size_t body = eol == std::string_view::npos ? data.size() : eol + 1;
     // the line break before the next "=== " ends this file's last line
     end = body > data.size() ? std::string_view::npos : data.find(mark, body - 1);
@@ -51,7 +74,7 @@ inline void write_report_input(std::string_view data, const std::filesystem::pat
     const bool ok = !name.empty() && name.size() <= 64 && name != "." && name != ".." &&
                     name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") ==
                         std::string_view::npos;
-    if (ok) detail::write_new_file(dir / std::string(name), content);
+    if (ok) detail::write_new_file(dir / std::string(name), zstd ? std::string_view(zstd_frame(content)) : content);
   }
 }
 
@@ -99,6 +122,11 @@ inline void check_loaded_report(const app::LoadedReport& rep) {
     for (const auto& k : r.shape.corners)
       if (k.id < 1 || k.id > n_corners) inconsistent("a corner shape's id is out of range");
   }
+  if (rep.samples.size() != rep.runs.size()) inconsistent("a sample selection per run is missing");
+  for (std::size_t i = 0; i < rep.samples.size(); ++i)
+    if (rep.samples[i].mode == app::SampleSelection::Mode::none &&
+        (rep.runs[i].result.samples.size() != 0 || !rep.runs[i].result.metrics.empty()))
+      inconsistent("a run without samples holds samples");
   if (!rep.json.is_object()) inconsistent("the document is not an object");
   if (rep.json.contains("scenario") && !rep.json["scenario"].is_string()) inconsistent("scenario is not a string");
 }

@@ -58,9 +58,14 @@ struct Image {
   }
 };
 
-/// zlib level of every PNG written (fixed, so equal images give equal bytes;
-/// 3 encodes about a quarter faster than 6 for some 8 % more bytes).
-inline constexpr int png_compression_level = 3;
+/// zlib level of every PNG written (fixed, so equal images give equal bytes).
+/// With it the rows are filtered by libpng's SUB filter alone, not the
+/// adaptive choice among all five filters (OpenCV's imencode picks the SUB
+/// filter exactly when no compression level is passed, and then uses zlib's
+/// best speed, level 1): on the curtain wall's 15 pages that encodes in 0.6x
+/// the time of level 3 with adaptive filters, for 21 % more bytes (4.2 MB
+/// against 3.5 MB).
+inline constexpr int png_compression_level = 1;
 
 /// Encodes image as PNG (8-bit RGB, no timestamps: deterministic). Throws
 /// glassgrind::Error if the image is empty or encoding fails.

@@ -7,6 +7,7 @@
 #include <glassgrind/render/image.hpp>
 #include <glassgrind/sim/run.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -114,6 +115,23 @@ std::filesystem::path write_page(const Image& image, const std::filesystem::path
 std::vector<std::filesystem::path> render_report(const sim::RunResult& run,
                                                  const ReportOptions& options,
                                                  const std::filesystem::path& dir);
+/// A page drawn and PNG-encoded, not written yet.
+struct EncodedPage {
+  std::string file_name;          ///< e.g. "corner-01.png"
+  std::vector<std::uint8_t> png;  ///< the file's bytes (encode_png)
+};
+/// The pages render_report writes, in the same order, drawn and encoded (in
+/// parallel) into memory: nothing is written. Throws glassgrind::Error on
+/// invalid options.
+std::vector<EncodedPage> encode_report(const sim::RunResult& run, const ReportOptions& options);
+/// compare.png drawn and encoded into memory (see render_compare_page).
+EncodedPage encode_compare_page(const std::vector<StrategyRun>& runs, const ReportOptions& options,
+                                int corner_id = 1);
+/// Writes pages into dir (created if needed), each atomically, several at a
+/// time; returns the files, in order. The caller owns dir: existing files of
+/// those names are replaced. Throws glassgrind::Error on a failed write.
+std::vector<std::filesystem::path> write_pages(const std::vector<EncodedPage>& pages,
+                                               const std::filesystem::path& dir);
 /// Renders compare.png into dir (see render_compare_page); returns its path.
 std::filesystem::path write_compare_page(const std::vector<StrategyRun>& runs,
                                          const ReportOptions& options,
