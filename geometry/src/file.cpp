@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
@@ -217,12 +218,14 @@ std::string read_file(const fs::path& path, std::uintmax_t max_bytes, std::strin
     throw fail(fmt::format("it is {} bytes, more than the {} bytes an input may have", st.st_size, max_bytes));
   ::fcntl(fd.fd, F_SETFL, ::fcntl(fd.fd, F_GETFL) & ~O_NONBLOCK);
   std::string out;
-  out.resize(static_cast<std::size_t>(st.st_size));
+  // one byte more than the file holds, so the read that finds its end needs
+  // no reallocation (a copy of the whole file)
+  out.resize(static_cast<std::size_t>(st.st_size) + 1);
   std::size_t have = 0;
   for (;;) {
-    if (have == out.size()) {  // the file may have grown since fstat
+    if (have == out.size()) {  // the file has grown since fstat
       if (out.size() > max_bytes) throw fail(fmt::format("it grew beyond the {} bytes an input may have", max_bytes));
-      out.resize(out.size() + 4096);
+      out.resize(std::max<std::size_t>(2 * out.size(), 4096));
     }
     const ssize_t n = ::read(fd.fd, out.data() + have, out.size() - have);
     if (n < 0) {
