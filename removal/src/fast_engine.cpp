@@ -59,8 +59,8 @@
 // circumscribed: geometry::polygonize_outside), so where the wheel grinds an
 // arc to size no sliver is left between the arc and its chords, and a tile
 // there is provably clear like one on a straight edge: a disc's finish()
-// needs no Boolean at all (it needed 600, 9 s, with chords inside the arcs). Only the tiles
-// that a stock edge meets are visited, and the runs of tiles between two of
+// needs no Boolean at all (it needed 600, 9 s, with chords inside the
+// arcs). Only the tiles that a stock edge meets are visited, and the runs of tiles between two of
 // them in a row that lie in the stock (one point query a run): the stock's
 // box of tiles, millions for a stock band round a part many metres across,
 // is never scanned. A tile whose stock lies (to 1e-9 mm) in one convex part
@@ -257,7 +257,8 @@ class StepAhead {
 
 class FastEngine final : public Engine {
  public:
-  FastEngine(Workpiece wp, FastEngineOptions options) : wp_(std::move(wp)), geo_(wp_), local_tile_stock_(options.local_tile_stock) {
+  FastEngine(Workpiece wp, FastEngineOptions options)
+      : wp_(std::move(wp)), geo_(wp_), local_tile_stock_(options.local_tile_stock) {
     stock_.build(wp_.stock_rings);
     solver_.enable_crescent(options.direct_crescent);
   }
@@ -546,11 +547,11 @@ class FastEngine final : public Engine {
       // the sweeps nearest the tile first, so the stock left shrinks fast;
       // each only if it can reach what is left, and fine only about that
       const Vec2 mid(0.5 * (tb.x0 + tb.x1), 0.5 * (tb.y0 + tb.y1));
-      std::sort(near.begin(), near.end(), [&](int a, int b) {
-        return sweeps[static_cast<std::size_t>(a)].core_distance(mid) < sweeps[static_cast<std::size_t>(b)].core_distance(mid);
-      });
+      auto sweep = [&](int s) -> const Sweep& { return sweeps[static_cast<std::size_t>(s)]; };
+      std::sort(near.begin(), near.end(),
+                [&](int a, int b) { return sweep(a).core_distance(mid) < sweep(b).core_distance(mid); });
       for (int s : near) {
-        const Sweep& w = sweeps[static_cast<std::size_t>(s)];
+        const Sweep& w = sweep(s);
         const Box left = reg.bbox();
         if (PathRecorder::core_box_distance(w, left) > w.rho + clear_tolerance_mm) continue;
         const Box focus = left.inflated(0.01);

@@ -193,8 +193,8 @@ std::vector<Ring> StockIndex::chains(std::vector<int>& ids) const {
   std::vector<Ring> out;
   std::size_t k = 0;
   while (k < ids.size()) {
-    const int ring = ring_of_[static_cast<std::size_t>(ids[k])];
-    const int first = ring_begin_[static_cast<std::size_t>(ring)], last = ring_begin_[static_cast<std::size_t>(ring) + 1];
+    const auto ring = static_cast<std::size_t>(ring_of_[static_cast<std::size_t>(ids[k])]);
+    const int first = ring_begin_[ring], last = ring_begin_[ring + 1];
     // this ring's edges among ids: [k, m)
     std::size_t m = k;
     while (m < ids.size() && ids[m] < last) ++m;
