@@ -246,7 +246,10 @@ int run_cli(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the help, the version or the usage error; its own codes
+    // (101-1xx) are not this program's: every error exits 1, as every other
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 1;
   }
 
   if (*plan_cmd) {

@@ -368,10 +368,17 @@ TEST_CASE("an output naming the input is refused and the input left as it was", 
   bad_wheel.args = {"plan", "part.ngc", "-o", "out.ngc", "--wheel-radius-mm", "-5"};
   Case no_scenario = sim_case("simulate a scenario file that is not there", scenario, {"scenario"});
   no_scenario.args = {"simulate", "nothere.toml", "-o", "out", "-q"};
-  no_scenario.usage = true;
-  no_scenario.exit_code = 105;  // CLI11: ValidationError (the file does not exist)
+  no_scenario.usage = true;  // CLI11's ValidationError (the file does not exist), exit 1 like every error
+  Case unknown_option = plan_case("an unknown option is a usage error that exits 1", rectangle, {"--bogus"}, 1,
+                                  "part.ngc");
+  unknown_option.args = {"plan", "part.ngc", "-o", "out.ngc", "--bogus"};
+  unknown_option.usage = true;
+  Case help = plan_case("--help prints the options and exits 0", rectangle, {}, 0, "part.ngc");
+  help.args = {"plan", "--help"};
+  help.usage = true;
+  help.outputs.clear();
   for (const Case& c : {same, dotted, sim_into_input, sim_onto_input, sim_onto_part, keep_old, decimals,
-                        bad_wheel, no_scenario})
+                        bad_wheel, no_scenario, unknown_option, help})
     check_case(c);
 }
 
