@@ -128,13 +128,24 @@ void print_corner_table(const planner::ToolPath& path, std::ostream& out) {
                      "v_c1", "v_c2", "v_trans", "v_A", "note");
   out << fmt::format("{:>98}{:>36}\n", "", "(mm/min)");
   for (const auto& c : path.corners) {
-    out << fmt::format("{:>3} {:<8} {:<9} {:<8} {:>7.3f} {:>8.5f} {:>8.3f} {:>8.3f} {:>9.4f} {:>9.4f} {:>8.1f} {:>8.1f} "
+    // θ1, θ2, v_c1 and v_c2 belong to the four-arc construction, R and r to
+    // the arcs: a pivot (one arc of radius R_T) or an extended corner (none)
+    // has none of them, and shows "–", not a 0 that reads as a value
+    const bool four_arc = c.strategy == planner::Strategy::four_arc;
+    const bool arcs = c.strategy != planner::Strategy::extend;
+    auto cell = [](bool has, double v, int decimals) {
+      return has ? fmt::format("{:.{}f}", v, decimals) : std::string("–");
+    };
+    out << fmt::format("{:>3} {:<8} {:<9} {:<8} {:>7.3f} {:>8.5f} {:>8} {:>8} {:>9} {:>9} {:>8} {:>8} "
                        "{:>8.1f} {:>8.1f}  {}\n",
                        c.id, planner::to_string(c.convexity), planner::to_string(c.kind),
-                       planner::to_string(c.strategy), rad_to_deg(c.phi_rad), c.d_mm, rad_to_deg(c.theta1_rad),
-                       rad_to_deg(c.theta2_rad), c.big_r_mm, c.small_r_mm, mm_per_s_to_mm_per_min(c.v_c1_mm_per_s),
-                       mm_per_s_to_mm_per_min(c.v_c2_mm_per_s), mm_per_s_to_mm_per_min(c.v_trans_mm_per_s),
-                       mm_per_s_to_mm_per_min(c.v_approach_mm_per_s), c.fallback ? "FALLBACK: " + c.note : c.note);
+                       planner::to_string(c.strategy), rad_to_deg(c.phi_rad), c.d_mm,
+                       cell(four_arc, rad_to_deg(c.theta1_rad), 3), cell(four_arc, rad_to_deg(c.theta2_rad), 3),
+                       cell(arcs, c.big_r_mm, 4), cell(arcs, c.small_r_mm, 4),
+                       cell(four_arc, mm_per_s_to_mm_per_min(c.v_c1_mm_per_s), 1),
+                       cell(four_arc, mm_per_s_to_mm_per_min(c.v_c2_mm_per_s), 1),
+                       mm_per_s_to_mm_per_min(c.v_trans_mm_per_s), mm_per_s_to_mm_per_min(c.v_approach_mm_per_s),
+                       c.fallback ? "FALLBACK: " + c.note : c.note);
   }
   out << fmt::format("path {:.3f} mm in {} moves, planned cycle time {:.3f} s\n", path.length_mm(),
                      path.moves.size(), path.duration_s());

@@ -565,3 +565,36 @@ TEST_CASE("the scenario fuzz regressions and seeds load or fail with an Error", 
     }());
   }
 }
+
+TEST_CASE("the plan table shows – for what a strategy has not, not a 0 that reads as a value",
+          "[app][cli][plan]") {
+  Scratch scratch;
+  const fs::path work = scratch.dir / "work", capture = scratch.dir / "capture";
+  fs::create_directories(work);
+  fs::create_directories(capture);
+  std::ofstream(work / "part.ngc", std::ios::binary) << rectangle;
+  // the first corner's row: θ1 θ2 R r v_c1 v_c2 v_trans v_A are fields 7 to 14
+  auto row = [&](const std::string& strategy) {
+    const Outcome r = run_binary(work, {"plan", "part.ngc", "--strategy", strategy}, capture);
+    INFO("stdout: " << r.out << "\nstderr: " << r.err);
+    REQUIRE(r.exit_code == 0);
+    std::istringstream lines(r.out);
+    std::string line;
+    while (std::getline(lines, line))
+      if (line.rfind("  1 ", 0) == 0) {
+        std::istringstream f(line);
+        std::vector<std::string> fields;
+        for (std::string w; f >> w;) fields.push_back(w);
+        REQUIRE(fields.size() >= 14);
+        return std::vector<std::string>(fields.begin() + 6, fields.begin() + 14);
+      }
+    FAIL("no row for corner 1");
+    return std::vector<std::string>{};
+  };
+  const std::string dash = "–";
+  const auto four = row("four-arc"), pivot = row("pivot"), extend = row("extend");
+  CHECK(four[0] == "14.585");  // θ1 of φ = 45° at the section 4 defaults
+  for (const auto& v : four) CHECK(v != dash);
+  CHECK(pivot == std::vector<std::string>{dash, dash, "75.0000", "75.0000", dash, dash, pivot[6], pivot[7]});
+  CHECK(extend == std::vector<std::string>{dash, dash, dash, dash, dash, dash, "0.0", extend[7]});
+}
