@@ -19,6 +19,8 @@
 #include <glassgrind/sim/run.hpp>
 
 #include <benchmark/benchmark.h>
+
+#include "measure.hpp"
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -65,11 +67,7 @@ const Job& job() {
   return j;
 }
 
-double peak_rss_mb() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // kB on Linux
-}
+using bench::peak_rss_mb;
 
 double machining_s(const Job& j, std::size_t begin, std::size_t end) {
   double t = 0.0;
@@ -77,8 +75,8 @@ double machining_s(const Job& j, std::size_t begin, std::size_t end) {
   return t;
 }
 
-using clock_type = std::chrono::steady_clock;
-double seconds(clock_type::duration d) { return std::chrono::duration<double>(d).count(); }
+using bench::clock_type;
+using bench::seconds;
 
 void BM_curtain_wall_fast(benchmark::State& state) {
   const Job& j = job();

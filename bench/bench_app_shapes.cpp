@@ -121,6 +121,7 @@
 #include <glassgrind/sim/kinematics.hpp>
 #include <glassgrind/sim/run.hpp>
 
+#include "measure.hpp"
 #include "shapes.hpp"
 
 #include <CLI/CLI.hpp>
@@ -158,7 +159,7 @@ namespace fs = std::filesystem;
 using namespace glassgrind;
 using geometry::Vec2;
 using json = nlohmann::ordered_json;
-using clock_type = std::chrono::steady_clock;
+using bench::clock_type;
 
 constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
 
@@ -195,7 +196,7 @@ const std::vector<std::string> quick_shapes = {"rectangle/four-arc", "chamfer-sh
 constexpr std::string_view json_schema = "glassgrind-bench-app-shapes/1";
 constexpr Replaceable json_replaceable{json_schema, "bench_app_shapes result"};
 
-double seconds(clock_type::duration d) { return std::chrono::duration<double>(d).count(); }
+using bench::seconds;
 
 /// One row to be: a part program and how to plan it.
 struct Shape {

@@ -15,6 +15,8 @@
 #include <glassgrind/removal/removal.hpp>
 
 #include <benchmark/benchmark.h>
+
+#include "measure.hpp"
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -87,14 +89,10 @@ const Job& job() {
   return j;
 }
 
-double peak_rss_mb() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // kB on Linux
-}
+using bench::peak_rss_mb;
 
-using clock_type = std::chrono::steady_clock;
-double seconds(clock_type::duration d) { return std::chrono::duration<double>(d).count(); }
+using bench::clock_type;
+using bench::seconds;
 
 void BM_fast_full(benchmark::State& state) {
   const Job& j = job();

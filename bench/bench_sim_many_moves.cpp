@@ -18,10 +18,10 @@
 #include <glassgrind/planner/plan.hpp>
 #include <glassgrind/sim/run.hpp>
 
+#include "measure.hpp"
 #include "shapes.hpp"
 
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -49,14 +49,10 @@ Contour split_rectangle(int n) {
   return c;
 }
 
-double peak_rss_mb() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // kB on Linux
-}
+using bench::peak_rss_mb;
 
-using clock_type = std::chrono::steady_clock;
-double seconds(clock_type::duration d) { return std::chrono::duration<double>(d).count(); }
+using bench::clock_type;
+using bench::seconds;
 
 void run_part(benchmark::State& state, const Contour& part) {
   const planner::PlanParams params;  // the scenario defaults
