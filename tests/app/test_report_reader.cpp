@@ -153,6 +153,20 @@ std::string samples_with(std::size_t column, const std::string& value) {
   return csv.substr(0, row) + line + csv.substr(end);
 }
 
+/// Feeds t to the compression stream c, appending what it writes to out.
+void zstd_feed(ZSTD_CCtx* c, std::string& out, std::string_view t, ZSTD_EndDirective end) {
+  ZSTD_inBuffer in{t.data(), t.size(), 0};
+  for (;;) {
+    const std::size_t at = out.size();
+    out.resize(at + ZSTD_CStreamOutSize());
+    ZSTD_outBuffer o{out.data() + at, out.size() - at, 0};
+    const std::size_t left = ZSTD_compressStream2(c, &o, &in, end);
+    out.resize(at + o.pos);
+    REQUIRE(!ZSTD_isError(left));
+    if (end == ZSTD_e_end ? left == 0 : in.pos == in.size) break;
+  }
+}
+
 /// The zstd frame of text written as a stream, without its content size in
 /// the header (as a frame made from a pipe is), at this window.
 std::string zstd_stream(std::string_view text, int window_log = 0) {
@@ -162,18 +176,8 @@ std::string zstd_stream(std::string_view text, int window_log = 0) {
   std::string out;
   // the text first with ZSTD_e_continue: the frame starts before its size is
   // known, so neither it nor a window fitted to it goes into the header
-  for (const ZSTD_EndDirective end : {ZSTD_e_continue, ZSTD_e_end}) {
-    ZSTD_inBuffer in{text.data(), end == ZSTD_e_end ? 0 : text.size(), 0};
-    for (;;) {
-      const std::size_t at = out.size();
-      out.resize(at + ZSTD_CStreamOutSize());
-      ZSTD_outBuffer o{out.data() + at, out.size() - at, 0};
-      const std::size_t left = ZSTD_compressStream2(c, &o, &in, end);
-      out.resize(at + o.pos);
-      REQUIRE(!ZSTD_isError(left));
-      if (end == ZSTD_e_end ? left == 0 : in.pos == in.size) break;
-    }
-  }
+  zstd_feed(c, out, text, ZSTD_e_continue);
+  zstd_feed(c, out, {}, ZSTD_e_end);
   ZSTD_freeCCtx(c);
   return out;
 }
@@ -188,18 +192,7 @@ std::string zstd_bomb(std::string_view header, std::string_view line, std::size_
   while (chunk.size() < (std::size_t{1} << 20)) chunk += line;
   const std::size_t per_chunk = chunk.size() / line.size();
   std::string out;
-  auto feed = [&](std::string_view t, ZSTD_EndDirective end) {
-    ZSTD_inBuffer in{t.data(), t.size(), 0};
-    for (;;) {
-      const std::size_t at = out.size();
-      out.resize(at + ZSTD_CStreamOutSize());
-      ZSTD_outBuffer o{out.data() + at, out.size() - at, 0};
-      const std::size_t left = ZSTD_compressStream2(c, &o, &in, end);
-      out.resize(at + o.pos);
-      REQUIRE(!ZSTD_isError(left));
-      if (end == ZSTD_e_end ? left == 0 : in.pos == in.size) break;
-    }
-  };
+  auto feed = [&](std::string_view t, ZSTD_EndDirective end) { zstd_feed(c, out, t, end); };
   feed(std::string(header) + "\n", ZSTD_e_continue);
   for (std::size_t done = 0; done < lines; done += per_chunk)
     feed(std::string_view(chunk).substr(0, std::min(per_chunk, lines - done) * line.size()), ZSTD_e_continue);
