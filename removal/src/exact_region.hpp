@@ -5,7 +5,6 @@
 // CGAL templates.
 #include <glassgrind/geometry/vec.hpp>
 
-#include <algorithm>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -40,26 +39,35 @@ struct Box {
   }
 };
 
-/// True if segment a–b has a point in box b (closed), by the slab method in
-/// doubles: for the closures of ExactRegion::chains_in_box, which must keep
-/// clear of a box 0.01 mm about the tile, far beyond this test's rounding.
-inline bool segment_meets_box(const Vec2& a, const Vec2& b, const Box& bx) {
+/// Liang–Barsky clip of segment a–b to box bx (closed); false if it misses it.
+inline bool clip_to_box(Vec2& a, Vec2& b, const Box& bx) {
   double t0 = 0.0, t1 = 1.0;
-  const double d[2] = {b.x() - a.x(), b.y() - a.y()}, p[2] = {a.x(), a.y()};
-  const double lo[2] = {bx.x0, bx.y0}, hi[2] = {bx.x1, bx.y1};
-  for (int k = 0; k < 2; ++k) {
-    if (d[k] == 0.0) {
-      if (p[k] < lo[k] || p[k] > hi[k]) return false;
-      continue;
+  const Vec2 d = b - a;
+  auto edge = [&](double p, double q) {
+    if (p == 0.0) return q >= 0.0;
+    const double r = q / p;
+    if (p < 0.0) {
+      if (r > t1) return false;
+      if (r > t0) t0 = r;
+    } else {
+      if (r < t0) return false;
+      if (r < t1) t1 = r;
     }
-    double ta = (lo[k] - p[k]) / d[k], tb = (hi[k] - p[k]) / d[k];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-    if (t0 > t1) return false;
-  }
+    return true;
+  };
+  if (!edge(-d.x(), a.x() - bx.x0) || !edge(d.x(), bx.x1 - a.x()) || !edge(-d.y(), a.y() - bx.y0) ||
+      !edge(d.y(), bx.y1 - a.y()))
+    return false;
+  const Vec2 a0 = a;
+  a = a0 + t0 * d;
+  b = a0 + t1 * d;
   return true;
 }
+
+/// True if segment a–b has a point in box bx: for the closures of
+/// ExactRegion::chains_in_box, which must keep clear of a box 0.01 mm about
+/// the tile, far beyond this test's rounding.
+inline bool segment_meets_box(Vec2 a, Vec2 b, const Box& bx) { return clip_to_box(a, b, bx); }
 
 /// The sign of the turn a → b → c: +1 left (counter-clockwise), −1 right,
 /// 0 collinear. Exact for any doubles (CGAL's filtered predicate: doubles

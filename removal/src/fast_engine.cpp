@@ -172,31 +172,6 @@ Ring clip_convex(const Ring& poly, const Box& bx) {
   return cur;
 }
 
-/// Liang–Barsky clip of segment a–b to box b; false if outside.
-bool clip_to_box(Vec2& a, Vec2& b, const Box& bx) {
-  double t0 = 0.0, t1 = 1.0;
-  const Vec2 d = b - a;
-  auto edge = [&](double p, double q) {
-    if (p == 0.0) return q >= 0.0;
-    const double r = q / p;
-    if (p < 0.0) {
-      if (r > t1) return false;
-      if (r > t0) t0 = r;
-    } else {
-      if (r < t0) return false;
-      if (r < t1) t1 = r;
-    }
-    return true;
-  };
-  if (!edge(-d.x(), a.x() - bx.x0) || !edge(d.x(), bx.x1 - a.x()) || !edge(-d.y(), a.y() - bx.y0) ||
-      !edge(d.y(), bx.y1 - a.y()))
-    return false;
-  const Vec2 a0 = a;
-  a = a0 + t0 * d;
-  b = a0 + t1 * d;
-  return true;
-}
-
 /// The part of the stadium Σ_k (radius rho, from c0 to c1) ahead of c0,
 /// K = Σ_k ∩ {(x − c0)·u >= 0}: F_k lies in it, since the rest of Σ_k is in
 /// the disc at c0, which the last step's exclusion contains. Convex, so a
