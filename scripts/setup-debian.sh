@@ -8,6 +8,9 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libdxflib-dev libbenchmark-dev libzstd-dev
+  # LinuxCNC's rs274 G-code interpreter: a test oracle only (tests/planner/
+  # test_gcode_oracle.cpp compares the reader with it), never linked
+  linuxcnc-uspace
 )
 missing=()
 for p in "${packages[@]}"; do

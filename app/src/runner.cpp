@@ -49,26 +49,62 @@ std::vector<fs::path> scenario_inputs(const Scenario& sc) {
   return inputs;
 }
 
-Part read_part(const fs::path& file, const std::string& layer, int contour_index) {
-  const std::string ext = lower_extension(file);
-  Part part;
-  if (ext == ".ngc" || ext == ".nc" || ext == ".tap" || ext == ".gcode") {
-    planner::GcodeProgram prog = planner::read_gcode_file(file);
-    part.contour = std::move(prog.contour);
-    part.notes = std::move(prog.notes);
-  } else if (ext == ".dxf") {
-    planner::DxfOptions o;
-    o.layer = layer;
-    o.contour_index = contour_index;
-    planner::DxfDrawing dxf = planner::read_dxf_file(file, o);
-    part.contour = std::move(dxf.contour);
-    part.notes = std::move(dxf.notes);
-  } else {
-    throw Error(fmt::format("cannot read '{}': part programs are .ngc, .nc, .tap, .gcode or .dxf files",
-                            ext.empty() ? "(no extension)" : ext),
-                {file.string(), 0, 0});
+std::string_view to_string(PartFormat f) {
+  switch (f) {
+    case PartFormat::by_extension: return "auto";
+    case PartFormat::gcode: return "gcode";
+    case PartFormat::dxf: return "dxf";
   }
-  return part;
+  return "auto";
+}
+
+PartFormat parse_part_format(std::string_view text) {
+  for (PartFormat f : {PartFormat::by_extension, PartFormat::gcode, PartFormat::dxf})
+    if (to_string(f) == text) return f;
+  throw Error(fmt::format("unknown part format '{}': expected auto, gcode or dxf", text));
+}
+
+namespace {
+
+Part part_of(planner::GcodeProgram&& prog) { return {std::move(prog.contour), std::move(prog.notes)}; }
+Part part_of(planner::DxfDrawing&& dxf) { return {std::move(dxf.contour), std::move(dxf.notes)}; }
+
+planner::DxfOptions dxf_options(const std::string& layer, int contour_index) {
+  planner::DxfOptions o;
+  o.layer = layer;
+  o.contour_index = contour_index;
+  return o;
+}
+
+}  // namespace
+
+Part read_part(const fs::path& file, const std::string& layer, int contour_index,
+               PartFormat format) {
+  if (format == PartFormat::by_extension) {
+    const std::string ext = lower_extension(file);
+    if (std::find(std::begin(gcode_extensions), std::end(gcode_extensions), ext) !=
+        std::end(gcode_extensions)) {
+      format = PartFormat::gcode;
+    } else if (ext == ".dxf") {
+      format = PartFormat::dxf;
+    } else {
+      throw Error(fmt::format("cannot read '{}': part programs are .ngc, .nc, .cnc, .iso, .tap, "
+                              ".gcode or .dxf files (any letter case); for another name give the "
+                              "format (gcode or dxf)",
+                              ext.empty() ? "(no extension)" : ext),
+                  {file.string(), 0, 0});
+    }
+  }
+  if (format == PartFormat::gcode) return part_of(planner::read_gcode_file(file));
+  return part_of(planner::read_dxf_file(file, dxf_options(layer, contour_index)));
+}
+
+Part read_part_text(std::string_view text, const std::string& name, PartFormat format) {
+  if (format == PartFormat::by_extension)
+    throw Error(fmt::format("{}: a part program read from memory needs its format (gcode or dxf)",
+                            name));
+  if (format == PartFormat::gcode) return part_of(planner::read_gcode(text, name));
+  return part_of(planner::read_dxf(text, name, dxf_options({}, -1)));
 }
 
 namespace {

@@ -5,22 +5,27 @@
 #include <glassgrind/planner/gcode.hpp>
 #include <glassgrind/geometry/file.hpp>
 
+#include "gcode_expr.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <optional>
 #include <set>
-#include <system_error>
 
 namespace glassgrind::planner {
 
 using geometry::Segment;
 using geometry::Vec2;
+using detail::LineExtras;
+using detail::LineLexer;
+using detail::o_word_message;
+using detail::parse_words;
+using detail::Word;
 
 namespace {
 
@@ -28,12 +33,6 @@ namespace {
 /// (making both radii equal) if that moves it by at most this fraction of the
 /// radius; otherwise the programmed centre is kept.
 constexpr double centre_shift_fraction = 1e-3;
-/// At most this many M words on one line (RS274/NGC: four modal groups).
-constexpr int max_m_words_per_line = 4;
-/// At most this many G words on one line (one per modal group).
-constexpr int max_g_words_per_line = 12;
-/// Raw text quoted in a bad-number message (characters).
-constexpr std::size_t max_quoted_chars = 16;
 /// Lines listed in the note on dropped zero-length moves.
 constexpr std::size_t max_listed_lines = 10;
 /// A G code's number times ten must be this close to an integer (G5.1 → 51).
@@ -42,198 +41,20 @@ constexpr double gcode_number_tolerance = 1e-6;
 /// refused before they are converted to int.
 constexpr double max_g_code10 = 9999.0;
 constexpr double max_m_code = 999.0;
-/// What an O word at the start of a word says (o100 sub, o100 if, ...).
-constexpr const char* o_word_message =
-    "O words (subroutines and control flow: 'o100 sub', 'o100 call', 'o100 if', 'o100 while', "
-    "...) are not supported: the program must be plain moves";
 
 enum class ReadMode { contour, path };
+
+/// The axes besides X and Y, in the order of Reader::axis_.
+constexpr std::array<char, 7> axis_letters{'Z', 'A', 'B', 'C', 'U', 'V', 'W'};
+/// A B C are rotary (degrees, not converted by G20); Z U V W linear.
+constexpr bool axis_is_rotary(std::size_t k) { return k >= 1 && k <= 3; }
 
 enum class Motion { none, rapid, line, arc_cw, arc_ccw, cubic, quadratic };
 
 enum class GroupKind { motion, plane, units, distance, arc_distance, compensation, dwell, feed_mode,
-                       path_control, coordinate_system, tool_length };
-
-struct Word {
-  char letter = 0;
-  double value = 0.0;
-  int column = 0;
-};
+                       path_control, coordinate_system, tool_length, home };
 
 std::string fmt_point(const Vec2& p) { return fmt::format("({:.4f}, {:.4f})", p.x(), p.y()); }
-
-bool is_letter(char c) { return c >= 'A' && c <= 'Z'; }
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
-char upper(char c) { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c; }
-
-/// Hands out the significant characters of one line: upper-cased, with spaces
-/// and comments skipped, each with its 1-based column.
-class LineLexer {
- public:
-  LineLexer(std::string_view line, int line_no, const std::string& file)
-      : line_(line), line_no_(line_no), file_(file) {}
-
-  /// The next significant character, or '\0' at the end of the line.
-  char peek(int* column = nullptr) {
-    skip();
-    if (column) *column = static_cast<int>(i_) + 1;
-    return i_ < line_.size() ? upper(line_[i_]) : '\0';
-  }
-  char get(int* column = nullptr) {
-    const char c = peek(column);
-    if (c != '\0') ++i_;
-    return c;
-  }
-  /// Column just past the last character taken.
-  int column_after() const { return static_cast<int>(i_) + 1; }
-  /// Up to max_quoted_chars of raw text from column, cut at a space or comment.
-  std::string quote(int column) const {
-    std::string out;
-    for (std::size_t k = static_cast<std::size_t>(column - 1);
-         k < line_.size() && out.size() < max_quoted_chars; ++k) {
-      const char c = line_[k];
-      if (c == ' ' || c == '\t' || c == '(' || c == ';') break;
-      const auto u = static_cast<unsigned char>(c);
-      out += (u < 0x20 || u >= 0x7f) ? '?' : c;
-    }
-    return out;
-  }
-  [[noreturn]] void fail(const std::string& message, int column) const {
-    throw Error(message, {file_, line_no_, column});
-  }
-
- private:
-  void skip() {
-    while (i_ < line_.size()) {
-      const auto c = static_cast<unsigned char>(line_[i_]);
-      if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
-        ++i_;
-      } else if (c == '(') {
-        const std::size_t open = i_;
-        ++i_;
-        while (i_ < line_.size() && line_[i_] != ')') {
-          if (line_[i_] == '(')
-            fail("nested comment: '(' inside a comment (comments cannot be nested)",
-                 static_cast<int>(i_) + 1);
-          if (line_[i_] == '\0') binary(i_);
-          ++i_;
-        }
-        if (i_ >= line_.size())
-          fail("comment not closed: '(' without ')' on this line", static_cast<int>(open) + 1);
-        ++i_;
-      } else if (c == ')') {
-        fail("unmatched ')': no comment is open here (a comment is '(' ... ')' on one line)",
-             static_cast<int>(i_) + 1);
-      } else if (c == ';') {
-        for (std::size_t k = i_; k < line_.size(); ++k)
-          if (line_[k] == '\0') binary(k);
-        i_ = line_.size();
-      } else if (c == 0) {
-        binary(i_);
-      } else if (c < 0x20 || c == 0x7f) {
-        fail(fmt::format("unexpected control character 0x{:02x}", c), static_cast<int>(i_) + 1);
-      } else if (c >= 0x80) {
-        fail(fmt::format("unexpected byte 0x{:02x} outside a comment: G-code is ASCII text (is "
-                         "this a text file?)",
-                         c),
-             static_cast<int>(i_) + 1);
-      } else {
-        return;
-      }
-    }
-  }
-  [[noreturn]] void binary(std::size_t k) const {
-    fail("binary data (a NUL byte): this is not a G-code text file", static_cast<int>(k) + 1);
-  }
-
-  std::string_view line_;
-  std::size_t i_ = 0;
-  int line_no_;
-  const std::string& file_;
-};
-
-/// Splits one line into words. Throws Error at the offending column.
-std::vector<Word> parse_words(LineLexer& lex) {
-  std::vector<Word> words;
-  int m_words = 0, g_words = 0;
-  std::array<int, 26> seen_column{};  // letters other than G and M may appear once
-  for (;;) {
-    int col = 0;
-    const char c = lex.get(&col);
-    if (c == '\0') break;
-    if (!is_letter(c)) {
-      switch (c) {
-        case '#': lex.fail("parameters (#) are not supported", col);
-        case '[': lex.fail("expressions ([...]) are not supported", col);
-        case '/': lex.fail("block delete ('/') is not supported: the contour must not depend on "
-                           "the operator's switch", col);
-        case '%': lex.fail("'%' is only allowed alone at the start of a line", col);
-        default:
-          if (is_digit(c) || c == '.' || c == '+' || c == '-')
-            lex.fail(fmt::format("number without a word letter: '{}'", lex.quote(col)), col);
-          lex.fail(fmt::format("unexpected character '{}'", c), col);
-      }
-    }
-    // an O word is followed by text ("o100 sub"): say what it is before
-    // that text is taken for words
-    if (c == 'O') lex.fail(o_word_message, col);
-    // the number: [+-] digits [. digits], at least one digit
-    std::string text;
-    int digits = 0, points = 0, last_col = col;
-    int ncol = 0;
-    char n = lex.peek(&ncol);
-    if (n == '+' || n == '-') {
-      if (n == '-') text += '-';
-      lex.get(&last_col);
-      n = lex.peek(&ncol);
-    }
-    while (is_digit(n) || n == '.') {
-      if (n == '.' && ++points > 1)
-        lex.fail(fmt::format("bad number: '{}' has two decimal points", lex.quote(col)), col);
-      if (is_digit(n)) ++digits;
-      text += n;
-      if (text.size() > max_gcode_number_chars)
-        lex.fail(fmt::format("bad number after {}: longer than {} characters", c,
-                             max_gcode_number_chars),
-                 col);
-      lex.get(&last_col);
-      n = lex.peek(&ncol);
-    }
-    if (digits == 0) {
-      if (text.empty() && (is_letter(n) || n == '\0'))
-        lex.fail(fmt::format("{} word has no number: '{}'", c, lex.quote(col)), col);
-      lex.fail(fmt::format("bad number after {}: '{}'", c, lex.quote(col)), col);
-    }
-    if (n != '\0' && !is_letter(n))
-      lex.fail(fmt::format("bad number after {}: '{}'", c, lex.quote(col)), col);
-    if (n == 'E' && ncol == last_col + 1) {
-      // "1e400": exponent notation glued to the number
-      lex.fail(fmt::format("bad number after {}: '{}' (G-code numbers have no exponent)", c,
-                           lex.quote(col)),
-               col);
-    }
-    double value = 0.0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-      lex.fail(fmt::format("bad number after {}: '{}'", c, lex.quote(col)), col);
-    if (std::abs(value) > max_gcode_number)
-      lex.fail(fmt::format("number out of range after {}: '{}' (magnitude above {:g})", c,
-                           lex.quote(col), max_gcode_number),
-               col);
-    if (c == 'M' && ++m_words > max_m_words_per_line)
-      lex.fail(fmt::format("more than {} M words on one line", max_m_words_per_line), col);
-    if (c == 'G' && ++g_words > max_g_words_per_line)
-      lex.fail(fmt::format("more than {} G words on one line", max_g_words_per_line), col);
-    if (c != 'G' && c != 'M') {
-      int& first = seen_column[static_cast<std::size_t>(c - 'A')];
-      if (first != 0)
-        lex.fail(fmt::format("{} word repeated on this line (first at column {})", c, first), col);
-      first = col;
-    }
-    words.push_back({c, value, col});
-  }
-  return words;
-}
 
 struct GCode {
   int code10 = 0;  ///< G number × 10: G5.1 → 51
@@ -259,7 +80,8 @@ std::optional<GroupKind> group_of(int code10) {
     case 930: case 940: case 950: return GroupKind::feed_mode;
     case 610: case 611: case 640: return GroupKind::path_control;
     case 540: return GroupKind::coordinate_system;
-    case 490: return GroupKind::tool_length;
+    case 280: case 300: return GroupKind::home;
+    case 490: case 430: return GroupKind::tool_length;
     default: return std::nullopt;
   }
 }
@@ -271,6 +93,7 @@ std::string_view ignored_reason(int code10) {
     case 610: case 611: case 640: return "path control mode";
     case 540: return "the default work coordinate system";
     case 490: return "tool length offset cancel";
+    case 430: return "a tool length offset, which moves Z only,";
     default: return "";
   }
 }
@@ -330,9 +153,25 @@ class Reader {
     const std::size_t first = line.find_first_not_of(" \t\f\v");
     if (first != std::string_view::npos && line[first] == '%') return;  // program delimiter
     LineLexer lex(line, line_no, file_);
-    const std::vector<Word> words = parse_words(lex);
-    if (words.empty()) return;
+    LineExtras extras;
+    const std::vector<Word> words = parse_words(lex, params_, extras);
     line_no_ = line_no;
+    if (extras.expressions)
+      note_once("#", fmt::format("parameters (#) and expressions ([...]) evaluated as LinuxCNC does "
+                                 "(first at line {})",
+                                 line_no));
+    // LinuxCNC sets a line's parameters after the whole line is read
+    for (const detail::ParameterSetting& set : extras.settings) {
+      if (set.number)
+        params_.numbered[static_cast<std::size_t>(set.number)] = set.value;
+      else
+        params_.named[set.name] = set.value;
+    }
+    if (!extras.program_name.empty()) {
+      if (program_names_++ == 0)
+        note(fmt::format("line {}: program name {} noted", line_no, extras.program_name));
+    }
+    if (words.empty()) return;
     block_column_ = words.front().column;
     execute(words, lex);
     if (ended_) check_closed_at_end();
@@ -411,12 +250,10 @@ class Reader {
       const int k = w.letter - 'A';
       switch (w.letter) {
         case 'X': case 'Y': case 'Z': case 'I': case 'J': case 'R': case 'P': case 'Q':
-        case 'F': case 'S': case 'T': case 'N':
+        case 'F': case 'S': case 'T': case 'N': case 'D': case 'H':
+        case 'A': case 'B': case 'C': case 'U': case 'V': case 'W':
           break;
         case 'K': fail("K word: arcs outside the XY plane are not supported", w.column);
-        case 'A': case 'B': case 'C': case 'U': case 'V': case 'W':
-          fail(fmt::format("{} word: only the X and Y axes are supported (2D contour)", w.letter),
-               w.column);
         case 'O': fail(o_word_message, w.column);
         default: fail(fmt::format("unknown word '{}'", lex.quote(w.column)), w.column);
       }
@@ -427,7 +264,10 @@ class Reader {
     // ignored words, each kind noted once
     if (word('F')) note_once("F", "F words (feed rates) ignored: the planner sets the feed");
     if (word('S')) note_once("S", "S words (spindle speed) ignored");
-    if (word('T')) note_once("T", "T words (tool selection) ignored");
+    if (word('T')) {
+      note_once("T", "T words (tool selection) ignored");
+      tool_ = word('T')->value;
+    }
     if (word('N')) note_once("N", "N words (line numbers) ignored");
     for (const Word& w : words) {
       if (w.letter != 'M') continue;
@@ -435,7 +275,18 @@ class Reader {
         fail(fmt::format("unsupported M code '{}'", lex.quote(w.column)), w.column);
       const int m = static_cast<int>(w.value);
       if (m == 98 || m == 99) fail(fmt::format("M{}: subprograms are not supported", m), w.column);
-      if (m == 2 || m == 30) {
+      if (m == 6) {
+        const std::string change = tool_ ? fmt::format("T{:g} M6", *tool_) : std::string("M6");
+        if (contour_open())
+          fail(fmt::format("tool change ({}) while the contour is open: the contour must be ground "
+                           "with one wheel, without a stop; move the tool change before the first "
+                           "feed move or after the contour closes",
+                           change),
+               w.column);
+        note_once("M6", fmt::format("line {}: tool change ({}) ignored: glassgrind plans with the "
+                                    "scenario's wheel",
+                                    line_no_, change));
+      } else if (m == 2 || m == 30) {
         ended_ = true;
         end_line_ = line_no_;
         end_code_ = m;
@@ -449,6 +300,7 @@ class Reader {
     const GCode* motion_code = nullptr;
     const GCode* dwell = nullptr;
     const GCode* path_control = nullptr;
+    const GCode* home = nullptr;
     for (const GCode& g : gcodes) {
       switch (g.code10) {
         case 170: break;
@@ -469,12 +321,19 @@ class Reader {
         case 901: arc_absolute_ = true; break;
         case 911: arc_absolute_ = false; break;
         case 400: break;
-        case 410: case 420: case 411: case 421:
+        case 280: case 300: home = &g; break;
+        case 410: case 420: case 411: case 421: {
+          const std::string with_d =
+              word('D') ? fmt::format("{} D{:g}", g_name(g.code10), word('D')->value)
+                        : g_name(g.code10);
           fail(fmt::format("{} (cutter radius compensation): the program must describe the part "
-                           "contour, not a compensated path; remove it, glassgrind compensates "
-                           "for the wheel itself",
-                           g_name(g.code10)),
+                           "contour, not a compensated path: this program is already "
+                           "cutter-compensated ({}); glassgrind needs the part contour itself "
+                           "and compensates for the wheel: post the program without "
+                           "compensation (G40) or give the part's DXF",
+                           g_name(g.code10), with_d),
                g.column);
+        }
         default:
           if (g.group == GroupKind::motion) {
             motion_code = &g;
@@ -487,6 +346,17 @@ class Reader {
       }
     }
     if (dwell && !word('P')) fail("G4 (dwell) needs a P word", dwell->column);
+    if (const Word* d = word('D'))
+      fail("D word without G41/G42 (or G41.1/G42.1) to use it: D selects a cutter compensation, "
+           "which glassgrind does not use; remove it",
+           d->column);
+    if (const Word* h = word('H')) {
+      const bool g43 = std::any_of(gcodes.begin(), gcodes.end(),
+                                   [](const GCode& g) { return g.code10 == 430; });
+      if (!g43)
+        fail("H word without G43 to use it: H selects a tool length offset; remove it",
+             h->column);
+    }
     if (motion_code) {
       switch (motion_code->code10) {
         case 0: motion_ = Motion::rapid; break;
@@ -529,13 +399,49 @@ class Reader {
                                                : motion_name()),
            w->column);
     }
-    if (const Word* z = word('Z')) {
-      if (motion_ == Motion::rapid)
-        note_once("Z", "Z words on rapid moves ignored (the contour is 2D)");
-      else
-        fail("Z word on a feed move: the contour must lie in the XY plane", z->column);
+    if (home) {
+      go_home(*home, motion_code, word);
+      return;
     }
-    if (!has_axes) return;
+    // Z and the other axes: where this line puts them
+    std::array<std::optional<double>, axis_letters.size()> axis_to{};
+    const Word* first_axis = nullptr;
+    for (std::size_t k = 0; k < axis_letters.size(); ++k) {
+      const Word* w = word(axis_letters[k]);
+      if (!w) continue;
+      if (!first_axis) first_axis = w;
+      const double v = w->value * (axis_is_rotary(k) ? 1.0 : unit_mm_);
+      axis_to[k] = absolute_ ? v : axis_[k] + v;
+    }
+    auto commit_axes = [&] {
+      for (std::size_t k = 0; k < axis_letters.size(); ++k)
+        if (axis_to[k]) axis_[k] = *axis_to[k];
+    };
+    if (first_axis && motion_ == Motion::none)
+      fail(fmt::format("{} without a motion mode: give G0 or G1 first", first_axis->letter),
+           first_axis->column);
+    if (first_axis && motion_ == Motion::rapid) {
+      for (std::size_t k = 0; k < axis_letters.size(); ++k)
+        if (axis_to[k])
+          note_once(std::string(1, axis_letters[k]),
+                    fmt::format("{} words on rapid moves ignored (the contour is 2D)",
+                                axis_letters[k]));
+      commit_axes();
+    }
+    if (!has_axes) {
+      if (!first_axis || motion_ == Motion::rapid) return;
+      if (is_arc || is_spline)
+        fail(fmt::format("{} with only {}: a move out of the XY plane; give X and/or Y, or plunge "
+                         "and retract with G1",
+                         motion_name(), first_axis->letter),
+             first_axis->column);
+      // G1 Z-2: a plunge or retract, off the contour's XY path
+      note_once("plunge", fmt::format("feed moves of Z (or another axis) alone ignored: plunge and "
+                                      "retract (first at line {}) do not move in X/Y",
+                                      line_no_));
+      commit_axes();
+      return;
+    }
     if (motion_ == Motion::none) {
       const Word* w = word('X') ? word('X') : word('Y');
       fail("X/Y without a motion mode: give G0, G1, G2, G3 or G5 first", w->column);
@@ -547,6 +453,40 @@ class Reader {
     if (const Word* y = word('Y')) target.y() = absolute_ ? y->value * unit_mm_ : pos_.y() + y->value * unit_mm_;
     if (const Word* x = word('X')) check_coordinate(target.x(), 'X', x->column);
     if (const Word* y = word('Y')) check_coordinate(target.y(), 'Y', y->column);
+    if (homed_xy_line_ != 0 && motion_ == Motion::rapid && absolute_) {
+      if (word('X')) homed_unknown_ &= ~1;
+      if (word('Y')) homed_unknown_ &= ~2;
+      if (homed_unknown_ == 0) homed_xy_line_ = 0;
+    }
+    if (first_axis && motion_ != Motion::rapid) {
+      const bool moves_xy = is_arc || is_spline || (target - pos_).norm() > zero_move_tolerance_mm;
+      for (std::size_t k = 0; k < axis_letters.size() && moves_xy; ++k) {
+        if (!axis_to[k] || std::abs(*axis_to[k] - axis_[k]) <= gcode_axis_tolerance) continue;
+        const char a = axis_letters[k];
+        const char* unit = axis_is_rotary(k) ? "degrees" : "mm";
+        if (a == 'Z')
+          fail(fmt::format("Z word on a feed move: the contour must lie in the XY plane: Z goes "
+                           "from {:.4f} to {:.4f} mm during this {} move in X/Y (a ramped or "
+                           "helical 3-D move); keep Z constant along the contour and plunge or "
+                           "retract with Z-only moves (e.g. 'G1 Z-2') before or after it",
+                           axis_[k], *axis_to[k], motion_name()),
+               word(a)->column);
+        fail(fmt::format("{} word: only the X and Y axes move along the contour: {} goes from "
+                         "{:.4f} to {:.4f} {} during this {} move in X/Y; keep {} constant along "
+                         "the contour (moves of {} alone, before or after it, are ignored)",
+                         a, a, axis_[k], *axis_to[k], unit, motion_name(), a, a),
+             word(a)->column);
+      }
+      if (moves_xy)
+        note_once("axis-constant", fmt::format("{} words that keep the current value on feed moves "
+                                               "ignored (first at line {})",
+                                               first_axis->letter, line_no_));
+      else
+        note_once("plunge", fmt::format("feed moves of Z (or another axis) alone ignored: plunge "
+                                        "and retract (first at line {}) do not move in X/Y",
+                                        line_no_));
+      commit_axes();
+    }
 
     switch (motion_) {
       case Motion::rapid: rapid(target, motion_column); break;
@@ -594,8 +534,63 @@ class Reader {
     positioned_ = true;
   }
 
+  /// Whether feed moves have started and not yet come back to their start.
+  bool contour_open() const {
+    return mode_ == ReadMode::contour && feed_started_ && !retracted_ &&
+           (pos_ - first_feed_start_).norm() > geometry::closure_tolerance_mm;
+  }
+
+  /// G28/G30: a rapid to the machine's home (through the point the axis words
+  /// give). Homing only axes other than X and Y is ignored; homing X/Y is the
+  /// final retract after the contour has closed, and before the contour it
+  /// leaves the wheel at a place glassgrind does not know, so a G0 with X
+  /// and Y must follow. While the contour is open it is an Error.
+  template <class WordOf>
+  void go_home(const GCode& g, const GCode* motion_code, const WordOf& word) {
+    const std::string name = g_name(g.code10);
+    if (motion_code)
+      fail(fmt::format("{} and {} on one line: both would use the axis words",
+                       g_name(motion_code->code10), name),
+           g.column);
+    last_spline_pq_.reset();
+    bool any_axis = word('X') || word('Y');
+    for (std::size_t k = 0; k < axis_letters.size(); ++k)
+      if (word(axis_letters[k])) {
+        any_axis = true;
+        axis_[k] = 0.0;  // LinuxCNC's home parameters (#5161-#5189) start at 0
+      }
+    if (any_axis && !word('X') && !word('Y')) {
+      note_once("home-z", fmt::format("{} homing Z (or other axes) only ignored: it does not move in "
+                                      "X/Y (first at line {})",
+                                      name, line_no_));
+      return;
+    }
+    if (!any_axis) axis_ = {};
+    if (contour_open())
+      fail(fmt::format("{} (return to home) while the contour is open: it moves X/Y to the "
+                       "machine's home; close the contour first, or home Z only (G91 {} Z0)",
+                       name, name),
+           g.column);
+    if (mode_ == ReadMode::contour && feed_started_ && !retracted_) {
+      retracted_ = true;
+      note(fmt::format("line {}: the {} after the closed contour is taken as the final retract; "
+                       "later rapid moves are ignored",
+                       line_no_, name));
+    } else if (!feed_started_) {
+      homed_xy_line_ = line_no_;
+      homed_unknown_ = 3;
+    }
+    pos_ = Vec2::Zero();  // where rs274 puts the wheel, home at 0
+  }
+
   /// Bookkeeping before any feed move.
   void start_feed() {
+    if (homed_xy_line_ != 0 && mode_ == ReadMode::contour)
+      fail(fmt::format("the feed moves start at the machine's home, where the {} at line {} left "
+                       "the wheel: glassgrind does not know where that is; position the wheel "
+                       "with G0 X.. Y.. before the contour",
+                       "G28/G30", homed_xy_line_),
+           block_column_);
     if (mode_ == ReadMode::contour && retracted_)
       fail("feed move after the final retract: the program holds more than one contour (only "
            "one closed contour per program)",
@@ -826,6 +821,14 @@ class Reader {
   int line_no_ = 0;
   int block_column_ = 1;
   std::set<std::string> noted_;
+  detail::Parameters params_;
+  int program_names_ = 0;  ///< O-number lines seen
+  std::optional<double> tool_;  ///< the last T word's number
+  int homed_xy_line_ = 0;  ///< a G28/G30 homed X/Y before the contour, no G0 X Y since
+  int homed_unknown_ = 0;  ///< since then, which of X (1) and Y (2) no absolute G0 has set
+  /// Z, A, B, C, U, V, W: where the program has put them (mm or degrees);
+  /// LinuxCNC starts them at 0.
+  std::array<double, 7> axis_ = {};
   std::size_t zero_moves_ = 0;
   std::vector<int> zero_move_lines_;
   std::size_t spline_blocks_ = 0, spline_arcs_ = 0;

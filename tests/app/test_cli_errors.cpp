@@ -305,14 +305,15 @@ TEST_CASE("bad G-code: each refused with its message at file:line:column, nothin
                 {"bad.ngc:8:1: feed move after the final retract"}),
       plan_case("a comment not closed", bad_line("G1 X200 (to the corner"),
                 {"bad.ngc:2:9: comment not closed"}),
-      plan_case("parameters", bad_line("#1 = 5"), {"bad.ngc:2:1: parameters (#) are not supported"}),
-      plan_case("a parameter as a value", bad_line("G1 X#1"), {"bad.ngc:2:4: bad number after X: 'X#1'"}),
+      plan_case("a named parameter read before it is set", bad_line("G1 X#<w>"),
+                {"bad.ngc:2:5: named parameter #<w> is not defined"}),
+      plan_case("a division by zero in an expression", bad_line("G1 X[1/0]"), {"bad.ngc:2:7: division by zero"}),
       plan_case("X/Y before any motion mode", "X10 Y10\n" + rectangle,
                 {"bad.ngc:1:1: X/Y without a motion mode"}),
       plan_case("a folder as input", folder, {"dir.ngc: cannot open the program: it is a directory"}, 1,
                 "dir.ngc"),
       plan_case("an unknown extension", rectangle,
-                {"part.txt: cannot read '.txt': part programs are .ngc, .nc, .tap, .gcode or .dxf files"},
+                {"part.txt: cannot read '.txt': part programs are .ngc, .nc, .cnc, .iso, .tap, .gcode or .dxf files"},
                 1, "part.txt"),
   };
   Case missing = plan_case("a missing input file", "", {"missing.ngc: cannot open the program: No such file or directory"});

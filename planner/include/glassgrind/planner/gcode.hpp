@@ -3,13 +3,35 @@
 // RS274/NGC (LinuxCNC dialect) in and out.
 //
 // Reading: the part program describes the contour of the final glass shape,
-// not a compensated tool path. Accepted: G0 G1 G2 G3 (I/J or R), G5 cubic and
-// G5.1 quadratic splines (fitted with biarcs), G17, G20/G21, G90/G91,
-// G90.1/G91.1, G40, and the ignorable G4 G49 G54 G61 G61.1 G64 G80 G93 G94
-// G95; F N S T M words are accepted and ignored (each kind noted once); M2 and
-// M30 end the program. Comments in parentheses and after ';', '%' lines, any
-// letter case, spaces anywhere, CRLF and a missing final newline. Everything
-// else is an Error at its file:line:column, never a guess.
+// not a compensated tool path. The dialect is what shops and CAM posts write:
+// - Motion: G0 G1 G2 G3 (I/J or R), G5 cubic and G5.1 quadratic splines
+//   (fitted with biarcs); settings G17, G20/G21, G90/G91, G90.1/G91.1, G40.
+// - Ignored with a note (once each): G4 G43 G49 G54 G61 G61.1 G64 G80 G93
+//   G94 G95; F S T and N words (N anywhere on the line); M words (M2 and M30
+//   end the program). A tool change (T1 M6) before the contour or after it
+//   closes is noted; one while the contour is open is refused. H goes with
+//   G43 only.
+// - '%' lines; a program-number line "O1001", "O1001 (PANEL 1200X800)" or
+//   "O<name>" (alone on its line after an optional N word) is noted. O-word
+//   subroutines and control flow (o100 sub, call, if, while, ...) are
+//   refused, as are M98/M99.
+// - Parameters and expressions as LinuxCNC evaluates them (gcode_expr):
+//   "#1 = 10", "#<name> = [#1 * 2]", word values such as X#1, Y-#2, X[#1*2],
+//   X SIN[30]. Numbered #1-#5000 read 0 until set; a named one must be set
+//   before it is read. A line's settings take effect after the whole line is
+//   read ("#1=1 #2=[#1+1]" uses the old #1). #5001-#5601 are refused.
+// - Z and the other axes (A B C in degrees, U V W): ignored with a note on
+//   rapid moves, on feed moves that move them alone (plunge, retract), and on
+//   feed moves in X/Y that keep them at their current value (within
+//   gcode_axis_tolerance; all start at 0, as in LinuxCNC). A feed move that
+//   moves in X/Y (an arc or spline always does) and changes one of them (a
+//   ramp or helix) is an Error at the axis word. G2/G3/G5 with only Z too.
+// - Cutter compensation G41/G42/G41.1/G42.1 (with or without D) is refused:
+//   the program is already compensated; post it with G40 or give the DXF. A
+//   D word without them is refused.
+// - Comments in parentheses and after ';', any letter case, spaces anywhere,
+//   CRLF, CR and a missing final newline.
+// Everything else is an Error at its file:line:column, never a guess.
 //
 // Rapid moves: a G0 before the first feed move positions the wheel. Once feed
 // moves have started, a G0 is accepted only after the contour has closed (the
@@ -38,6 +60,27 @@ inline constexpr double zero_move_tolerance_mm = 1e-6;
 inline constexpr double max_gcode_number = 1e9;
 /// Longest number text accepted (characters, sign and point included).
 inline constexpr std::size_t max_gcode_number_chars = 40;
+/// Parameters (#): the numbered ones a program may use are #1 to this
+/// (LinuxCNC's user parameters); #5001-#5601 are LinuxCNC's system
+/// parameters (offsets, tool, position), refused; beyond is out of range.
+inline constexpr int max_gcode_parameter = 5000;
+inline constexpr int max_gcode_system_parameter = 5601;  ///< LinuxCNC's largest number
+/// A parameter number must be this close to an integer, as in LinuxCNC
+/// (#[2.00005] is #2; #[2.0002] is an error).
+inline constexpr double gcode_integer_tolerance = 1e-4;
+/// EQ and NE compare within this, as LinuxCNC does (1 EQ 1.00009 is 1).
+inline constexpr double gcode_equal_tolerance = 1e-4;
+/// Deepest nesting of brackets, functions and #-of-# in one value.
+inline constexpr int max_gcode_expression_depth = 32;
+/// Longest value (an expression with its brackets) on a line, in characters
+/// of the line (spaces and comments inside it included).
+inline constexpr int max_gcode_expression_chars = 1024;
+/// Longest parameter name in #<...> (characters, spaces not counted).
+inline constexpr std::size_t max_gcode_parameter_name_chars = 64;
+/// Z (mm) or another axis (A B C in degrees, U V W in mm) on a feed move that
+/// moves in X/Y may differ from its current value by at most this and still
+/// count as constant.
+inline constexpr double gcode_axis_tolerance = 1e-4;
 /// Largest file read_gcode_file accepts (bytes).
 inline constexpr std::uintmax_t max_gcode_file_bytes = 256u * 1024u * 1024u;
 /// Millimetres per inch (G20).
@@ -87,9 +130,12 @@ struct GcodePath {
 
 /// Reads the contour of the final glass shape from program text; filename is
 /// used in messages. Throws Error("file:line:column: ...") for any syntax
-/// error, unsupported code, inconsistent arc, G41/G42, a rapid move inside
-/// the contour, an empty program, and for a contour that does not close within
-/// geometry::closure_tolerance_mm or intersects itself.
+/// error, unsupported code, inconsistent arc, G41/G42, a Z (or other axis)
+/// change during a move in X/Y, an expression error (division by zero, a
+/// function outside its domain, an undefined named parameter, ...), a tool
+/// change or a rapid move inside the contour, an empty program, and for a
+/// contour that does not close within geometry::closure_tolerance_mm or
+/// intersects itself.
 GcodeProgram read_gcode(std::string_view text, std::string filename,
                         const GcodeReadOptions& options = {});
 
