@@ -2,6 +2,7 @@
 #include <glassgrind/sim/run.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -48,6 +49,7 @@ std::vector<CornerRemoval> corner_removals(const planner::ToolPath& path, const 
   if (corners.empty()) return out;
   const double rt = path.params.wheel.radius_mm;
   const std::size_t n = s.size();
+  const bool servo = s.has_servo();
 
   // the samples of each move, in sample order
   std::int32_t moves = 0;
@@ -102,6 +104,10 @@ std::vector<CornerRemoval> corner_removals(const planner::ToolPath& path, const 
     r.corner = c.id - 1;
     r.min_tip_clearance_mm = std::numeric_limits<double>::infinity();
     bool any = false;
+    // with a servo: A, C, E of the actual centre where the command passes them
+    const std::array<const Vec2*, 3> planned{&c.a, &c.c, &c.e};
+    std::array<double, 3> nearest_cmd_mm, clearance_at{0.0, 0.0, 0.0};
+    nearest_cmd_mm.fill(std::numeric_limits<double>::infinity());
     const std::int32_t m0 = std::max(0, c.first_move), m1 = std::min(moves - 1, c.last_move);
     for (std::int32_t mv = m0; mv <= m1; ++mv)
       for (std::size_t i = move_begin[static_cast<std::size_t>(mv)]; i < move_begin[static_cast<std::size_t>(mv) + 1];
@@ -110,6 +116,16 @@ std::vector<CornerRemoval> corner_removals(const planner::ToolPath& path, const 
         const Vec2 p(s.x_mm[k], s.y_mm[k]);
         const double clearance = (p - c.q).norm() - rt;
         any = true;
+        if (servo) {
+          const Vec2 cmd(s.x_cmd_mm[k], s.y_cmd_mm[k]);
+          for (std::size_t j = 0; j < planned.size(); ++j) {
+            const double d = (cmd - *planned[j]).norm();
+            if (d < nearest_cmd_mm[j]) nearest_cmd_mm[j] = d, clearance_at[j] = clearance;
+          }
+          r.max_following_error_mm = std::max(r.max_following_error_mm, std::hypot(s.follow_x_mm[k], s.follow_y_mm[k]));
+          if (!s.contour_error_mm.empty())
+            r.max_contour_error_mm = std::max(r.max_contour_error_mm, std::abs(s.contour_error_mm[k]));
+        }
         r.max_h_eq_mm = std::max(r.max_h_eq_mm, m[k].h_eq_mm);
         r.max_a_e_mm = std::max(r.max_a_e_mm, m[k].a_e_mm);
         r.min_tip_clearance_mm = std::min(r.min_tip_clearance_mm, clearance);
@@ -117,6 +133,13 @@ std::vector<CornerRemoval> corner_removals(const planner::ToolPath& path, const 
       }
     if (!any) {
       r.min_tip_clearance_mm = 0.0;
+      continue;
+    }
+    r.overcut_mm = std::max(0.0, -r.min_tip_clearance_mm);
+    if (servo) {
+      r.tip_clearance_at_a_mm = clearance_at[0];
+      r.tip_clearance_at_c_mm = clearance_at[1];
+      r.tip_clearance_at_e_mm = clearance_at[2];
       continue;
     }
     // A and E exactly: the path points themselves, not the nearest samples
@@ -144,11 +167,20 @@ RunResult run(const planner::ToolPath& path, const RunOptions& options) {
   r.path = path;
   r.samples = interpolate(path);
   r.kinematics = check_kinematics(path, r.samples);
+  if (options.servo) {
+    apply_servo(*options.servo, path, r.samples);
+    const Samples& s = r.samples;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      r.max_following_error_mm = std::max(r.max_following_error_mm, std::hypot(s.follow_x_mm[k], s.follow_y_mm[k]));
+      r.max_contour_error_mm = std::max(r.max_contour_error_mm, std::abs(s.contour_error_mm[k]));
+    }
+  }
   if (!options.with_removal) return r;
 
   const auto engine = removal::make_engine(options.engine, workpiece_spec(path, options.blank));
 
   const Samples& s = r.samples;
+  const bool servo = s.has_servo();  // x_mm, y_mm are then the actual centre
   const double period = path.params.machine.period_s;
   // the metrics array is written (and its pages faulted in, ~10 MB on the
   // curtain wall) before the clock starts: the removal's time is the engine's
@@ -159,7 +191,9 @@ RunResult run(const planner::ToolPath& path, const RunOptions& options) {
     if (options.progress && k % report_every == 0)
       options.progress(static_cast<double>(k) / static_cast<double>(s.size()));
     const double dt = k == 0 ? period : s.t_s[k] - s.t_s[k - 1];
-    r.metrics[k] = engine->step(Vec2(s.x_mm[k], s.y_mm[k]), Vec2(s.vx_mm_per_s[k], s.vy_mm_per_s[k]), dt);
+    const Vec2 velocity = servo ? Vec2(s.vx_act_mm_per_s[k], s.vy_act_mm_per_s[k])
+                                : Vec2(s.vx_mm_per_s[k], s.vy_mm_per_s[k]);
+    r.metrics[k] = engine->step(Vec2(s.x_mm[k], s.y_mm[k]), velocity, dt);
   }
   r.shape = engine->finish();
   r.wall_time_removal_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -15,6 +15,13 @@ void for_each_array(S& s, F&& f) {
   f(s.move), f(s.corner), f(s.phase);
 }
 
+/// Applies f to every servo column of s.
+template <class S, class F>
+void for_each_servo_array(S& s, F&& f) {
+  f(s.x_cmd_mm), f(s.y_cmd_mm), f(s.vx_act_mm_per_s), f(s.vy_act_mm_per_s);
+  f(s.follow_x_mm), f(s.follow_y_mm), f(s.contour_error_mm);
+}
+
 }  // namespace
 
 void Samples::reserve(std::size_t n) {
@@ -23,12 +30,19 @@ void Samples::reserve(std::size_t n) {
 
 void Samples::resize(std::size_t n) {
   for_each_array(*this, [n](auto& v) { v.resize(n); });
+  for_each_servo_array(*this, [n](auto& v) {
+    if (!v.empty()) v.resize(n);
+  });
 }
 
 bool Samples::consistent() const {
   const std::size_t n = size();
   bool ok = true;
   for_each_array(*this, [&](const auto& v) { ok = ok && v.size() == n; });
+  const bool servo = has_servo();
+  for_each_servo_array(*this, [&](const auto& v) {
+    ok = ok && (v.size() == n || (v.empty() && (!servo || &v == &contour_error_mm)));
+  });
   return ok;
 }
 
