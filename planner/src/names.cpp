@@ -53,6 +53,18 @@ std::string_view to_string(Phase p) {
   return "?";
 }
 
+std::string_view to_string(CurvatureJoint j) {
+  switch (j) {
+    case CurvatureJoint::edge: return "edge";
+    case CurvatureJoint::a: return "A";
+    case CurvatureJoint::b: return "B";
+    case CurvatureJoint::c: return "C";
+    case CurvatureJoint::d: return "D";
+    case CurvatureJoint::e: return "E";
+  }
+  return "?";
+}
+
 double ToolPath::length_mm() const {
   return std::accumulate(moves.begin(), moves.end(), 0.0,
                          [](double acc, const Move& m) { return acc + m.seg.length_mm(); });

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <utility>
 
 namespace glassgrind::planner {
 
@@ -42,6 +43,16 @@ AccelModel parse_accel_model(std::string_view t, SourceLocation where) {
   throw Error(fmt::format("unknown acceleration model '{}': expected paper or axis", t), where);
 }
 
+std::string_view to_string(FeedProfile f) {
+  return f == FeedProfile::trapezoid ? "trapezoid" : "s-curve";
+}
+
+FeedProfile parse_feed_profile(std::string_view t, SourceLocation where) {
+  if (t == "trapezoid") return FeedProfile::trapezoid;
+  if (t == "s-curve") return FeedProfile::s_curve;
+  throw Error(fmt::format("unknown feed profile '{}': expected trapezoid or s-curve", t), where);
+}
+
 void Wheel::validate() const {
   bounded(radius_mm, max_param_length_mm, "wheel.radius_mm");
 }
@@ -59,6 +70,21 @@ void Machine::validate() const {
           "machine.jerk_limit_mm_per_s3", jerk_limit_mm_per_s3, "must be >= 0 (0 = no limit)");
   require(positive(period_s) && period_s <= 0.1, "machine.period_s", period_s,
           "must be > 0 and at most 0.1 s");
+  if (feed_profile == FeedProfile::s_curve) {
+    require(positive(jerk_x_mm_per_s3) && jerk_x_mm_per_s3 <= max_param_jerk_mm_per_s3,
+            "machine.jerk_x_mm_per_s3", jerk_x_mm_per_s3,
+            fmt::format("feed_profile = s-curve needs it > 0 and at most {:g}",
+                        max_param_jerk_mm_per_s3));
+    require(positive(jerk_y_mm_per_s3) && jerk_y_mm_per_s3 <= max_param_jerk_mm_per_s3,
+            "machine.jerk_y_mm_per_s3", jerk_y_mm_per_s3,
+            fmt::format("feed_profile = s-curve needs it > 0 and at most {:g}",
+                        max_param_jerk_mm_per_s3));
+  } else {
+    for (const auto& [key, value] : {std::pair{"machine.jerk_x_mm_per_s3", jerk_x_mm_per_s3},
+                                     std::pair{"machine.jerk_y_mm_per_s3", jerk_y_mm_per_s3}})
+      require(value >= 0.0 && value <= max_param_jerk_mm_per_s3, key, value,
+              fmt::format("must be >= 0 and at most {:g}", max_param_jerk_mm_per_s3));
+  }
 }
 
 void PlannerOptions::validate() const {
@@ -86,6 +112,11 @@ void PlanParams::validate() const {
 double PlanParams::path_accel_mm_per_s2() const {
   const double ax = machine.accel_x_mm_per_s2, ay = machine.accel_y_mm_per_s2;
   return planner.accel_model == AccelModel::paper ? std::hypot(ax, ay) : std::min(ax, ay);
+}
+
+double PlanParams::path_jerk_mm_per_s3() const {
+  const double jx = machine.jerk_x_mm_per_s3, jy = machine.jerk_y_mm_per_s3;
+  return planner.accel_model == AccelModel::paper ? std::hypot(jx, jy) : std::min(jx, jy);
 }
 
 }  // namespace glassgrind::planner

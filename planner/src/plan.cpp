@@ -3,6 +3,8 @@
 #include <glassgrind/planner/four_arc.hpp>
 #include <glassgrind/planner/plan.hpp>
 
+#include "feed_s_curve.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -558,6 +560,8 @@ ToolPath plan(const Contour& part_in, const PlanParams& params) {
 void plan_feed(ToolPath& path) {
   const std::size_t n = path.moves.size();
   if (n == 0) throw Error("the tool path has no moves to plan a feed for");
+  path.curvature_limits.clear();
+  if (path.params.machine.feed_profile == FeedProfile::s_curve) return plan_feed_s_curve(path);
   const double a = path.params.path_accel_mm_per_s2();
   // v[i] = speed at the start of move i; v[n] = speed at the end
   std::vector<double> v(n + 1, 0.0);

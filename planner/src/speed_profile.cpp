@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The trapezoidal speed law of one move (the paper's linear acceleration and
-// deceleration, eqs 16-19, applied per move).
+// deceleration, eqs 16-19, applied per move). The S-curve is in s_curve.cpp;
+// the three evaluators below hand an S-curve profile to its state_at().
 #include <glassgrind/planner/toolpath.hpp>
 
 #include <fmt/format.h>
@@ -128,6 +129,7 @@ SpeedProfile SpeedProfile::make(double length_mm, double v_entry, double v_limit
 }
 
 double SpeedProfile::distance_at(double t_s) const {
+  if (s_curve()) return state_at(t_s).s_mm;
   const double t = std::clamp(t_s, 0.0, duration_s());
   if (t < t_accel_s) return v_entry_mm_per_s * t + 0.5 * accel_mm_per_s2 * t * t;
   const double t1 = t - t_accel_s;
@@ -138,6 +140,7 @@ double SpeedProfile::distance_at(double t_s) const {
 }
 
 double SpeedProfile::speed_at(double t_s) const {
+  if (s_curve()) return state_at(t_s).v_mm_per_s;
   const double t = std::clamp(t_s, 0.0, duration_s());
   if (t < t_accel_s) return v_entry_mm_per_s + accel_mm_per_s2 * t;
   const double t1 = t - t_accel_s;
@@ -147,6 +150,7 @@ double SpeedProfile::speed_at(double t_s) const {
 }
 
 double SpeedProfile::accel_at(double t_s) const {
+  if (s_curve()) return state_at(t_s).a_mm_per_s2;
   // Phase boundaries belong to the later phase; at the very end the last
   // non-empty phase holds.
   const double t = std::clamp(t_s, 0.0, duration_s());

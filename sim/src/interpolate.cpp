@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The interpolator: the planned ToolPath sampled every T_s with each move's
-// trapezoidal speed law, the moves concatenated in time. See kinematics.hpp
-// for the sampling, derivative and phase conventions.
+// speed law (trapezoid, or the S-curve's seven constant-jerk pieces of
+// planner/src/s_curve.cpp, evaluated in closed form), the moves concatenated
+// in time. See kinematics.hpp for the sampling, derivative and phase
+// conventions.
 #include <glassgrind/sim/kinematics.hpp>
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -47,7 +50,14 @@ struct MoveEval {
   bool edge_like = false;  ///< phase follows the speed law (leave / approach)
   Phase fixed_phase = Phase::approach;
   std::int32_t corner = -1;
+  std::int32_t s_curve = -1;  ///< index into the S-curve pieces, -1 for a trapezoid
 };
+
+/// Number of constant-jerk pieces of an S-curve move (SpeedProfile::pieces).
+constexpr std::size_t s_curve_piece_count = 7;
+/// Pieces 0-2 are the ramp up: a sample in them is accelerating.
+constexpr std::size_t s_curve_ramp_up_pieces = 3;
+using Pieces = std::array<planner::ProfilePiece, s_curve_piece_count>;
 
 Phase fixed_phase_of(MoveRole r, bool& edge_like) {
   edge_like = false;
@@ -67,8 +77,9 @@ Phase fixed_phase_of(MoveRole r, bool& edge_like) {
   return Phase::approach;
 }
 
-std::vector<MoveEval> flatten(const planner::ToolPath& path) {
+std::vector<MoveEval> flatten(const planner::ToolPath& path, std::vector<Pieces>& pieces) {
   std::vector<MoveEval> out;
+  pieces.clear();
   out.reserve(path.moves.size());
   double t = 0.0, s = 0.0;
   for (std::size_t i = 0; i < path.moves.size(); ++i) {
@@ -111,6 +122,10 @@ std::vector<MoveEval> flatten(const planner::ToolPath& path) {
     }
     e.fixed_phase = fixed_phase_of(m.role, e.edge_like);
     e.corner = m.corner;
+    if (p.s_curve()) {
+      e.s_curve = static_cast<std::int32_t>(pieces.size());
+      pieces.push_back(p.pieces());
+    }
     out.push_back(e);
     t += dur;
     s += len;
@@ -123,9 +138,11 @@ struct Writer {
   double *t, *s, *x, *y, *speed, *vx, *vy, *ax, *ay, *jx, *jy;
   std::int32_t *move, *corner;
   Phase* phase;
+  const Pieces* pieces;  ///< S-curve pieces, by MoveEval::s_curve
 
   void write(std::size_t k, double t_abs, double tau, const MoveEval& e, std::int32_t move_index,
              bool at_end) const {
+    if (e.s_curve >= 0) return write_s_curve(k, t_abs, tau, e, move_index, at_end);
     // Speed law (the same piecewise definition as SpeedProfile; boundaries
     // belong to the later part, after the last part the last non-empty one).
     double sl, v, acc;
@@ -194,6 +211,72 @@ struct Writer {
     corner[k] = e.corner;
     phase[k] = e.edge_like ? (accelerating ? Phase::leave : Phase::approach) : e.fixed_phase;
   }
+
+  /// write() for an S-curve move: the piece holding tau (a boundary belongs
+  /// to the later piece, the end to the last non-empty one), evaluated as
+  /// s = s0 + v0·τ + a0·τ²/2 + J·τ³/6 and its derivatives; the tangential
+  /// jerk J joins the path's own jerk terms.
+  void write_s_curve(std::size_t k, double t_abs, double tau, const MoveEval& e,
+                     std::int32_t move_index, bool at_end) const {
+    const Pieces& ps = pieces[static_cast<std::size_t>(e.s_curve)];
+    std::size_t last = s_curve_piece_count;
+    for (std::size_t i = 0; i < s_curve_piece_count; ++i)
+      if (ps[i].duration_s > 0.0) last = i;
+    double sl = 0.0, v = e.v_entry, acc = 0.0, jt_law = 0.0;
+    std::size_t in = last;
+    if (last < s_curve_piece_count) {
+      for (std::size_t i = 0; i < last; ++i)
+        if (ps[i].duration_s > 0.0 && tau < ps[i].t_start_s + ps[i].duration_s) {
+          in = i;
+          break;
+        }
+      const planner::ProfilePiece& pc = ps[in];
+      const double u = std::clamp(tau - pc.t_start_s, 0.0, pc.duration_s);
+      const planner::SpeedState& st = pc.start;
+      jt_law = st.j_mm_per_s3;
+      sl = st.s_mm + u * (st.v_mm_per_s + u * (0.5 * st.a_mm_per_s2 + u * jt_law / 6.0));
+      v = std::max(st.v_mm_per_s + u * (st.a_mm_per_s2 + 0.5 * jt_law * u), 0.0);
+      acc = st.a_mm_per_s2 + jt_law * u;
+    }
+    const bool accelerating = in < s_curve_ramp_up_pieces;
+    sl = at_end ? e.length : std::clamp(sl, 0.0, e.length);
+
+    double px, py, tx, ty;
+    const double f = e.length > 0.0 ? sl / e.length : 0.0;
+    if (e.arc) {
+      const double ang = e.angle0 + f * e.sweep;
+      const double c = std::cos(ang), sn = std::sin(ang);
+      px = e.center.x() + e.radius * c;
+      py = e.center.y() + e.radius * sn;
+      tx = e.ccw ? -sn : sn;
+      ty = e.ccw ? c : -c;
+    } else {
+      px = e.start.x() + f * e.delta.x();
+      py = e.start.y() + f * e.delta.y();
+      tx = e.dir.x();
+      ty = e.dir.y();
+    }
+    const double nx = -ty, ny = tx;  // left normal
+    const double kap = e.kappa;
+    const double an = v * v * kap;                      // ṡ²κ along N
+    const double jt = jt_law - v * v * v * kap * kap;   // (s⃛ − ṡ³κ²) along T
+    const double jn = 3.0 * v * acc * kap;              // 3ṡs̈κ along N
+
+    t[k] = t_abs;
+    s[k] = e.s0 + sl;
+    x[k] = px;
+    y[k] = py;
+    speed[k] = v;
+    vx[k] = v * tx;
+    vy[k] = v * ty;
+    ax[k] = acc * tx + an * nx;
+    ay[k] = acc * ty + an * ny;
+    jx[k] = jt * tx + jn * nx;
+    jy[k] = jt * ty + jn * ny;
+    move[k] = move_index;
+    corner[k] = e.corner;
+    phase[k] = e.edge_like ? (accelerating ? Phase::leave : Phase::approach) : e.fixed_phase;
+  }
 };
 
 /// Backward differences of one axis; see kinematics.hpp for the scheme.
@@ -237,7 +320,8 @@ void interpolate_into(const planner::ToolPath& path, Samples& out, double period
     throw Error(fmt::format("interpolation period must be positive (got {} s)", period));
   if (path.moves.empty()) throw Error("tool path has no moves to interpolate");
 
-  const std::vector<MoveEval> moves = flatten(path);
+  std::vector<Pieces> pieces;
+  const std::vector<MoveEval> moves = flatten(path, pieces);
   const MoveEval& last_move = moves.back();
   const double total_s = last_move.t0 + last_move.duration;
   if (!(total_s > 0.0))
@@ -264,7 +348,7 @@ void interpolate_into(const planner::ToolPath& path, Samples& out, double period
                  out.y_mm.data(),        out.speed_mm_per_s.data(), out.vx_mm_per_s.data(),
                  out.vy_mm_per_s.data(), out.ax_mm_per_s2.data(), out.ay_mm_per_s2.data(),
                  out.jx_mm_per_s3.data(), out.jy_mm_per_s3.data(), out.move.data(),
-                 out.corner.data(),      out.phase.data()};
+                 out.corner.data(),      out.phase.data(),         pieces.data()};
 
   std::size_t m = 0;
   const std::size_t n_moves = moves.size();

@@ -129,6 +129,13 @@ KinematicReport check_kinematics(const planner::ToolPath& path, const Samples& s
     scan(path, samples, samples.jx_fd_mm_per_s3, jl, Q::jerk, 'x', true, fd_jerk_allowance, out);
     scan(path, samples, samples.jy_fd_mm_per_s3, jl, Q::jerk, 'y', true, fd_jerk_allowance, out);
   }
+  if (mc.feed_profile == planner::FeedProfile::s_curve) {
+    // The S-curve plans the jerk: its analytic jerk is checked against the
+    // planning jerks j_x, j_y (the jumps of the normal acceleration at
+    // curvature-limited joints are impulses, not in the analytic jerk).
+    scan(path, samples, samples.jx_mm_per_s3, mc.jerk_x_mm_per_s3, Q::jerk, 'x', false, 0.0, out);
+    scan(path, samples, samples.jy_mm_per_s3, mc.jerk_y_mm_per_s3, Q::jerk, 'y', false, 0.0, out);
+  }
   std::stable_sort(out.begin(), out.end(),
                    [](const Violation& a, const Violation& b) { return a.t_start_s < b.t_start_s; });
 

@@ -25,6 +25,15 @@ enum class AccelModel {
 std::string_view to_string(AccelModel m);
 AccelModel parse_accel_model(std::string_view text, SourceLocation where = {});
 
+/// The speed law of each move.
+enum class FeedProfile {
+  trapezoid,  ///< linear acceleration, unlimited jerk (the paper's), the default
+  s_curve,    ///< jerk-limited: each speed change is a 7-segment (or 5-segment) S-curve
+};
+std::string_view to_string(FeedProfile f);
+/// Parses "trapezoid" or "s-curve"; throws Error otherwise.
+FeedProfile parse_feed_profile(std::string_view text, SourceLocation where = {});
+
 /// Upper bounds of the parameters. No edge-grinding machine comes near them,
 /// and beyond them the planner's arithmetic would overflow or lose every
 /// digit; validate() refuses larger values, and so do the scenario and CLI
@@ -54,6 +63,14 @@ struct Machine {
   double accel_y_mm_per_s2 = 50.0;       ///< a_y
   double jerk_limit_mm_per_s3 = 0.0;     ///< optional per-axis jerk limit; 0 = none
   double period_s = 0.001;               ///< interpolation period T_s
+  /// The speed law the feed planner builds. The trapezoid ignores the two
+  /// jerks below; the S-curve plans with the path jerk made of them
+  /// (PlanParams::path_jerk_mm_per_s3). jerk_limit_mm_per_s3 stays what it
+  /// was under both: a check limit on the sampled finite-difference jerk,
+  /// never used for planning.
+  FeedProfile feed_profile = FeedProfile::trapezoid;
+  double jerk_x_mm_per_s3 = 0.0;  ///< j_x, planning jerk of the x axis; 0 = not given (s-curve needs > 0)
+  double jerk_y_mm_per_s3 = 0.0;  ///< j_y, planning jerk of the y axis; 0 = not given (s-curve needs > 0)
   void validate() const;
 };
 
@@ -81,6 +98,11 @@ struct PlanParams {
   void validate() const;
   /// Tangential acceleration used for acc/dec along the path (mm/s²).
   double path_accel_mm_per_s2() const;
+  /// Path jerk of the S-curve (mm/s³), by the same model as the acceleration:
+  /// sqrt(j_x² + j_y²) for AccelModel::paper, min(j_x, j_y) for axis. It bounds
+  /// the magnitude of the wheel centre's jerk vector (tangential plus the arc
+  /// terms) and the curvature-jump steps; 0 when the jerks are not given.
+  double path_jerk_mm_per_s3() const;
 };
 
 }  // namespace glassgrind::planner

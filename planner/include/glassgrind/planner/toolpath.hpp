@@ -3,6 +3,7 @@
 #include <glassgrind/geometry/contour.hpp>
 #include <glassgrind/planner/params.hpp>
 
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -35,17 +36,45 @@ std::string_view to_string(MoveRole r);
 enum class Phase { lead_in, approach, decelerate, constant, accelerate, leave, lead_out };
 std::string_view to_string(Phase p);
 
-/// Trapezoidal speed law along one move: accelerate from v_entry to v_peak at
-/// accel, cruise, decelerate to v_exit at accel. Lengths in mm, times in s.
+/// The speed law at one instant of a move (local time).
+struct SpeedState {
+  double s_mm = 0.0;          ///< distance from the move's start
+  double v_mm_per_s = 0.0;    ///< ṡ
+  double a_mm_per_s2 = 0.0;   ///< s̈, signed
+  double j_mm_per_s3 = 0.0;   ///< s⃛, signed (0 throughout a trapezoid)
+};
+
+/// One constant-jerk piece of an S-curve: the state at its start and its jerk.
+struct ProfilePiece {
+  double t_start_s = 0.0;   ///< local start time
+  double duration_s = 0.0;  ///< may be 0 (an empty piece)
+  SpeedState start;         ///< state at t_start_s; start.j_mm_per_s3 is the piece's jerk
+};
+
+/// Speed law along one move: accelerate from v_entry to v_peak, cruise,
+/// decelerate to v_exit. Lengths in mm, times in s.
+///
+/// Trapezoid (jerk_mm_per_s3 = 0, the default): both ramps at constant
+/// accel_mm_per_s2. S-curve (jerk_mm_per_s3 > 0, see s_curve.cpp): each ramp
+/// is jerk +j, constant acceleration, jerk −j (its peak a_accel_mm_per_s2 or
+/// a_decel_mm_per_s2 ≤ accel_mm_per_s2), starting and ending at zero
+/// acceleration: seven pieces in all, five when neither ramp reaches its
+/// peak's limit.
 struct SpeedProfile {
-  double v_entry_mm_per_s = 0.0;
-  double v_peak_mm_per_s = 0.0;
-  double v_exit_mm_per_s = 0.0;
-  double accel_mm_per_s2 = 0.0;
+  double v_entry_mm_per_s = 0.0;  ///< speed at the start
+  double v_peak_mm_per_s = 0.0;   ///< cruise speed (the largest of the move)
+  double v_exit_mm_per_s = 0.0;   ///< speed at the end
+  double accel_mm_per_s2 = 0.0;   ///< trapezoid: the ramps' acceleration; S-curve: the limit
   double s_accel_mm = 0.0;   ///< length of the acceleration part
   double s_cruise_mm = 0.0;  ///< length of the cruise part
   double s_decel_mm = 0.0;   ///< length of the deceleration part
-  double t_accel_s = 0.0, t_cruise_s = 0.0, t_decel_s = 0.0;
+  double t_accel_s = 0.0;    ///< duration of the acceleration part
+  double t_cruise_s = 0.0;   ///< duration of the cruise part
+  double t_decel_s = 0.0;    ///< duration of the deceleration part
+  double jerk_mm_per_s3 = 0.0;     ///< S-curve: tangential jerk j of the ramps; 0 = trapezoid
+  double a_accel_mm_per_s2 = 0.0;  ///< S-curve: peak acceleration of the acceleration ramp
+  double a_decel_mm_per_s2 = 0.0;  ///< S-curve: peak deceleration of the deceleration ramp (> 0)
+  bool s_curve() const { return jerk_mm_per_s3 > 0.0; }
   double duration_s() const { return t_accel_s + t_cruise_s + t_decel_s; }
   double length_mm() const { return s_accel_mm + s_cruise_mm + s_decel_mm; }
   /// Distance travelled after t seconds (clamped to the move), mm.
@@ -54,10 +83,62 @@ struct SpeedProfile {
   double speed_at(double t_s) const;
   /// Tangential acceleration after t seconds, mm/s² (signed).
   double accel_at(double t_s) const;
+  /// The whole state after t seconds (clamped to the move); a piece boundary
+  /// belongs to the later piece, the end to the last non-empty one.
+  SpeedState state_at(double t_s) const;
+  /// The seven constant-jerk pieces in time order (ramp up: +j, 0, −j; cruise;
+  /// ramp down: −j, 0, +j), some of them empty; a trapezoid gives its three
+  /// constant-acceleration parts as pieces 1, 3 and 5 (the others empty).
+  std::array<ProfilePiece, 7> pieces() const;
   /// Builds the profile for a move of length L with the given limits. Requires
   /// that v_exit is reachable from v_entry within L at accel.
   static SpeedProfile make(double length_mm, double v_entry, double v_limit, double v_exit,
                            double accel);
+  /// Builds the S-curve profile for a move of length L: ramps with peak
+  /// acceleration at most accel and jerk at most jerk (> 0), the peak speed
+  /// the highest ≤ v_limit that fits. Requires that v_exit is reachable from
+  /// v_entry within L (s_curve_ramp_length_mm ≤ L, up to rounding; within
+  /// rounding the ramp's jerk is raised to fit L exactly).
+  static SpeedProfile make_s_curve(double length_mm, double v_entry, double v_limit,
+                                   double v_exit, double accel, double jerk);
+};
+
+/// Distance (mm) an S-curve ramp from v0 to v1 covers, starting and ending at
+/// zero acceleration, with peak acceleration at most accel and jerk `jerk`:
+/// (v0 + v1)/2 · T, T = |v1 − v0|/accel + accel/jerk when |v1 − v0| ≥
+/// accel²/jerk (the limit is reached), else 2·sqrt(|v1 − v0|/jerk).
+double s_curve_ramp_length_mm(double v0, double v1, double accel, double jerk);
+/// Duration (s) of that ramp: T above.
+double s_curve_ramp_time_s(double v0, double v1, double accel, double jerk);
+/// The highest speed v ≥ v_from whose ramp to or from v_from fits in length_mm:
+/// s_curve_ramp_length_mm(v_from, v, accel, jerk) ≤ length_mm (exactly, as
+/// that function computes it).
+double s_curve_reachable_speed(double v_from, double length_mm, double accel, double jerk);
+
+/// Which joint of the four-arc (or of the path) a curvature jump is at.
+enum class CurvatureJoint {
+  edge,   ///< between two moves that belong to no transition, or edge and pivot
+  a,      ///< the edge into the first transition arc (A)
+  b,      ///< arc R into arc r (B)
+  c,      ///< arc r into arc r (C; no jump, never reported)
+  d,      ///< arc r into arc R (D)
+  e,      ///< the last transition arc into the edge (E)
+};
+std::string_view to_string(CurvatureJoint j);
+
+/// A speed limit the S-curve planner set at a G1-only joint where the path's
+/// curvature jumps by Δκ: the normal acceleration steps by v²·|Δκ| there, and
+/// v²·|Δκ| ≤ j·T_s keeps the step within what the path jerk j allows in one
+/// interpolation period T_s. Only limits that lowered the joint's speed are
+/// reported.
+struct CurvatureLimit {
+  int move = -1;   ///< index of the move starting at the joint
+  int corner = -1; ///< corner of the transition the joint belongs to, -1 if none
+  CurvatureJoint joint = CurvatureJoint::edge;
+  geometry::Vec2 point = geometry::Vec2::Zero();  ///< the joint
+  double delta_curvature_per_mm = 0.0;  ///< κ_after − κ_before (signed, 1/mm)
+  double speed_limit_mm_per_s = 0.0;    ///< sqrt(j·T_s / |Δκ|)
+  double speed_before_mm_per_s = 0.0;   ///< the joint's cap without it (move limits, stops)
 };
 
 /// One move of the wheel-centre path.
@@ -116,6 +197,9 @@ struct ToolPath {
   geometry::Contour part;             ///< the final contour as read (original direction)
   bool part_ccw = true;               ///< direction of travel around the part
   PlanParams params;
+  /// S-curve only: the joints whose speed the curvature jump limited, in
+  /// path order; always empty with the trapezoid.
+  std::vector<CurvatureLimit> curvature_limits;
   /// Total path length, mm.
   double length_mm() const;
   /// Total planned time, s.
