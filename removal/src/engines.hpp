@@ -16,6 +16,10 @@ struct FastEngineOptions {
   /// Off: finish() builds a tile's exact stock by intersecting the whole
   /// stock's exact region with the tile, not from the stock edges near it.
   bool local_tile_stock = true;
+  /// Off: runs of closed pieces are never bounded (runs.hpp): every cycle
+  /// takes every piece that can reach it (for the tests and benchmarks that
+  /// measure what the bounds save).
+  bool bound_runs = true;
 };
 std::unique_ptr<Engine> make_fast_engine(Workpiece wp, FastEngineOptions options = {});
 /// The cycles a fast engine has solved with the direct crescent construction.
@@ -37,6 +41,8 @@ struct FastEngineWork {
   long finish_tiles = 0;        ///< tiles of the final stock visited by finish()
   long finish_exact_tiles = 0;  ///< of those, the tiles that needed an exact Boolean
   long finish_local_tiles = 0;  ///< of those, the tiles whose exact stock was built from the edges near them
+  long run_cycles = 0;     ///< cycles solved with runs of pieces bounded (runs.hpp)
+  long run_fallbacks = 0;  ///< cycles whose run bounds disagreed, solved with every piece
 };
 FastEngineWork fast_engine_work(const Engine& fast);
 

@@ -85,6 +85,42 @@
 // by cycle. Point queries are answered from the last few where the new point
 // lies in a disc about an old one that no stock edge meets.
 //
+// Runs of pieces (runs.hpp). A path that lies on no exact line or arc — the
+// wheel centre of servo axes that lag behind the command — is recorded in
+// pieces of a few samples for ~0.5 s after every change of curvature (the
+// lag's transient is tens of µm off any circle, the fit takes 1e-9 mm). Near
+// a corner tip every one of them passes within µm of the wheel (on a pivot
+// the lagging wheel runs on a circle 27 µm inside R_T about the tip), none
+// can be left out, and the general construction's cost grows with the
+// square of their number: 110 exclusions a cycle on a lagging pivot pass,
+// 822 s for the curtain wall's (18 s with full feedforward). So a cycle with
+// at least min_run_exclusions closed-piece exclusions replaces the older ones
+// (all but the newest run_keep_newest) by runs: consecutive pieces whose
+// path stays within dev of one circle (or line) C, chosen greedily from the
+// oldest, longest first (fit_run, remembered across cycles). C's sweep of
+// radius ρ − dev lies in the union of the run's sweeps and C's sweep of
+// radius ρ + dev contains it (fit_run proves both: every point of the
+// pieces' paths within dev of C and within C's range, the path running from
+// C's first point to its last), so solving once with the inner bounds and
+// once with the outer ones brackets the exact area: F⁺ ⊆ F_k ⊆ F⁻. Where
+// the two agree to run_area_agreement_mm2 (1e-11 mm²) the cycle has its
+// exact area from ~5 exclusions instead of ~100; where they do not (a run's
+// boundary bounds F_k: the loop closure over a lead-in's transient), the
+// cycle is solved again with tighter runs (run_deviations_mm) and at last
+// with every piece, and the next run_pause_cycles cycles take every piece
+// straight away. finish() is unchanged: it takes every piece.
+//
+// Conservation on a lagging path (not fixed here, see the report of
+// issue 16): arc pieces are fitted to samples, but between samples the
+// model's wheel moves on the chord, whose stadium falls short of the arc's
+// outer ring by the sagitta s²/(8r) (7e-7 mm for 0.06 mm steps at r =
+// 625 mm). While the wheel grinds to the part those scallops lie in the part;
+// when it leaves stock on an arc's outer side (the lagging wheel leaves
+// 3.2 µm on the curtain wall's concave 700 mm arcs) they lie in the stock,
+// and the arc pieces' sweeps count them neither removed (F_k excludes them)
+// nor remaining (finish() subtracts them): 2/3 · s · s²/(8r) per step,
+// 2e-6 of the curtain wall's stock.
+//
 // Coordinates are local to the part (make_engine translates the workpiece
 // and every wheel centre by the part's rounded box centre, exactly), so the
 // absolute tolerances above mean the same for a part anywhere on the table;
@@ -104,10 +140,13 @@
 // ──────────────────────────────────────────────────────────────────────────
 #include "engines.hpp"
 #include "front.hpp"
+#include "runs.hpp"
 
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <optional>
+#include <tuple>
 
 namespace glassgrind::removal::detail {
 
@@ -233,7 +272,7 @@ class StepAhead {
 class FastEngine final : public Engine {
  public:
   FastEngine(Workpiece wp, FastEngineOptions options)
-      : wp_(std::move(wp)), geo_(wp_), local_tile_stock_(options.local_tile_stock) {
+      : wp_(std::move(wp)), geo_(wp_), local_tile_stock_(options.local_tile_stock), bound_runs_(options.bound_runs) {
     stock_.build(wp_.stock_rings);
     solver_.enable_crescent(options.direct_crescent);
   }
@@ -305,6 +344,7 @@ class FastEngine final : public Engine {
       // a piece end that a neighbour with a larger radius contains is left
       // out of the boundary (it cannot bound F).
       ex_.clear();
+      ex_piece_.clear();
       std::sort(relevant_.begin(), relevant_.end());
       const int ncl = static_cast<int>(path_.closed().size());
       for (std::size_t i = 0; i < relevant_.size(); ++i) {
@@ -313,6 +353,7 @@ class FastEngine final : public Engine {
         const int next = relevant_[i] + 1;
         w.front_cap = !(next < ncl && i + 1 < relevant_.size() && relevant_[i + 1] == next);
         ex_.push_back(w);
+        ex_piece_.push_back(relevant_[i]);
       }
       const std::size_t first_current = ex_.size();
       path_.current_exclusions(ex_, R + eps_mm, R + 0.5 * eps_mm);
@@ -324,14 +365,24 @@ class FastEngine final : public Engine {
       // exclusions that cannot reach the part of Σ_k outside the disc at
       // prev_ (which the last step's stadium, radius R + ε, contains) go
       const StepAhead ahead(prev_, c, rho_s);
-      ex_.erase(std::remove_if(ex_.begin(), ex_.end(),
-                               [&](const Sweep& w) {
-                                 const bool last_step = !w.is_arc && w.q == prev_;
-                                 return !last_step && ahead.misses(w, R + eps_mm);
-                               }),
-                ex_.end());
-      work_.exclusions += static_cast<long>(ex_.size());
+      ex_piece_.resize(ex_.size(), -1);  // the current piece's exclusions: no closed piece
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < ex_.size(); ++i) {
+        const Sweep& w = ex_[i];
+        const bool last_step = !w.is_arc && w.q == prev_;
+        if (!last_step && ahead.misses(w, R + eps_mm)) continue;
+        ex_[kept] = ex_[i];
+        ex_piece_[kept++] = ex_piece_[i];
+      }
+      ex_.resize(kept);
+      ex_piece_.resize(kept);
       work_.stock_edges += static_cast<long>(near_.size());
+      if (const std::optional<FrontResult> fr = solve_with_runs(c, rin, rout)) {
+        record(m, *fr, s);
+        advance(c);
+        return m;
+      }
+      work_.exclusions += static_cast<long>(ex_.size());
       const FrontResult fr = solver_.solve(prev_, c, false, rho_s, ex_, near_, rin, rout, stock_, roi_);
       record(m, fr, s);
       advance(c);
@@ -352,6 +403,109 @@ class FastEngine final : public Engine {
   EngineKind kind() const override { return EngineKind::fast; }
 
  private:
+  /// The cycle's area with runs of the closed pieces among the exclusions
+  /// replaced by the primitives that bound them (runs.hpp): solved once with
+  /// the inner bounds and once with the outer ones, F⁺ ⊆ F_k ⊆ F⁻, so when
+  /// the two areas agree to run_area_agreement_mm2 that is area(F_k). None
+  /// (the caller solves with every piece) if the cycle has few closed
+  /// exclusions, no run is found or the bounds disagree.
+  std::optional<FrontResult> solve_with_runs(const Vec2& c, double rin, double rout) {
+    const std::size_t nclosed = static_cast<std::size_t>(
+        std::count_if(ex_piece_.begin(), ex_piece_.end(), [](int id) { return id >= 0; }));
+    if (!bound_runs_ || nclosed < static_cast<std::size_t>(min_run_exclusions)) return std::nullopt;
+    if (run_pause_ > 0) {  // the bounds disagreed a few cycles ago: they mostly still would
+      --run_pause_;
+      return std::nullopt;
+    }
+    // the closed exclusions come first, in piece order; the newest stay single
+    const std::size_t groupable = nclosed > run_keep_newest ? nclosed - run_keep_newest : 0;
+    for (const double max_dev : run_deviations_mm) {
+      const std::optional<FrontResult> fr = solve_runs(c, rin, rout, nclosed, groupable, max_dev);
+      if (fr) {
+        ++work_.run_cycles;
+        return fr;
+      }
+    }
+    ++work_.run_fallbacks;
+    run_pause_ = run_pause_cycles;
+    return std::nullopt;
+  }
+
+  /// solve_with_runs with runs of at most max_dev from their bound.
+  std::optional<FrontResult> solve_runs(const Vec2& c, double rin, double rout, std::size_t nclosed,
+                                        std::size_t groupable, double max_dev) {
+    ex_outer_.clear();
+    ex_inner_.clear();
+    bool any_run = false;
+    // greedily from the oldest: the longest run of the pieces ex_piece_[i]
+    // .. ex_piece_[j − 1] (with every piece between: a culled one is still
+    // swept) that fits, found by doubling then bisecting its length
+    auto fits = [&](std::size_t i, std::size_t j) -> bool { return fit_cached(ex_piece_[i], ex_piece_[j - 1], max_dev).has_value(); };
+    auto single = [&](std::size_t i) {
+      Sweep w = ex_[i];
+      w.front_cap = true;  // its neighbour may be bounded by a run now
+      ex_outer_.push_back(w);
+      ex_inner_.push_back(w);
+    };
+    for (std::size_t i = 0; i < groupable;) {
+      const std::size_t least = static_cast<std::size_t>(min_run_pieces);
+      if (groupable - i < least || !fits(i, i + least)) {
+        single(i++);
+        continue;
+      }
+      std::size_t good = least, len = least;
+      while (good < groupable - i) {
+        len = std::min(2 * good, groupable - i);
+        if (!fits(i, i + len)) break;
+        good = len;
+      }
+      if (good < len) {  // good fits, len does not
+        std::size_t lo = good, hi = len;
+        while (hi - lo > 1) {
+          const std::size_t mid = (lo + hi) / 2;
+          (fits(i, i + mid) ? lo : hi) = mid;
+        }
+        good = lo;
+      }
+      double rho_lo = 1e300, rho_hi = 0.0;
+      for (std::size_t k = i; k < i + good; ++k) {
+        rho_lo = std::min(rho_lo, ex_[k].rho);
+        rho_hi = std::max(rho_hi, ex_[k].rho);
+      }
+      const RunFit f = *fit_cached(ex_piece_[i], ex_piece_[i + good - 1], max_dev);
+      ex_outer_.push_back(f.outer(rho_hi));
+      ex_inner_.push_back(f.inner(rho_lo));
+      any_run = true;
+      i += good;
+    }
+    if (!any_run) return std::nullopt;
+    for (std::size_t i = groupable; i < ex_.size(); ++i) {
+      Sweep w = ex_[i];
+      if (i < nclosed) w.front_cap = true;
+      ex_outer_.push_back(w);
+      ex_inner_.push_back(w);
+    }
+    const double rho_s = wp_.R - eps_mm;
+    const FrontResult in = solver_.solve(prev_, c, false, rho_s, ex_inner_, near_, rin, rout, stock_, roi_);
+    // solved last, so the depth metrics read its boundary
+    const FrontResult out = solver_.solve(prev_, c, false, rho_s, ex_outer_, near_, rin, rout, stock_, roi_);
+    work_.exclusions += static_cast<long>(ex_inner_.size() + ex_outer_.size());
+    if (!(std::abs(in.area - out.area) <= run_area_agreement_mm2)) return std::nullopt;
+    return out;
+  }
+
+  /// fit_run of closed pieces p0 .. p1, remembered: a cycle tries a few
+  /// dozen runs, mostly the previous cycle's.
+  const std::optional<RunFit>& fit_cached(int p0, int p1, double max_dev) {
+    if (run_fits_.size() > 1 << 14) run_fits_.clear();
+    const auto key = std::make_tuple(p0, p1, max_dev);
+    const auto it = run_fits_.find(key);
+    if (it != run_fits_.end()) return it->second;
+    run_.clear();
+    for (int p = p0; p <= p1; ++p) run_.push_back(path_.closed_sweep(p));
+    return run_fits_[key] = fit_run(run_.data(), run_.size(), max_dev);
+  }
+
   /// Records the wheel centre c of this cycle in the path.
   void advance(const Vec2& c) {
     const std::size_t nclosed = path_.closed().size();
@@ -758,12 +912,18 @@ class FastEngine final : public Engine {
   Workpiece wp_;
   CycleGeometry geo_;
   bool local_tile_stock_ = true;
+  bool bound_runs_ = true;  ///< FastEngineOptions::bound_runs
   PathRecorder path_;
   StockIndex stock_;
   FrontSolver solver_;
   std::vector<Edge> cand_;
   std::vector<Edge> near_;  ///< the candidates that reach this cycle's annulus
   std::vector<Sweep> ex_;
+  std::vector<int> ex_piece_;  ///< the closed piece of each of ex_, or −1
+  std::vector<Sweep> ex_outer_, ex_inner_;  ///< ex_ with runs bounded from outside and inside
+  std::vector<Sweep> run_;     ///< the pieces of a run being fitted
+  int run_pause_ = 0;          ///< cycles left before runs are tried again after a fallback
+  std::map<std::tuple<int, int, double>, std::optional<RunFit>> run_fits_;  ///< fit_cached's
   std::vector<int> relevant_;
   GrowingBoxIndex pieces_;  ///< reach_box of every closed piece, by piece number
   Box roi_;
