@@ -29,7 +29,11 @@ struct Column {
   CornerTiming timing;
   std::size_t i0 = 0, i1 = 0;
   double cycle_s = nan;
+  bool servo = false;          ///< the run had a servo: its samples carry the command
+  double overcut_mm = nan;     ///< with a servo: the machine's overcut of this corner's tip
 };
+
+constexpr double um_per_mm = 1000.0;
 
 struct Shared {
   double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
@@ -55,6 +59,9 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
       if (r.run->path.corners[i].id == corner_id) c.corner_index = i;
     const auto& k = r.run->kinematics;
     c.cycle_s = k.cycle_time_s > 0 ? k.cycle_time_s : (r.run->samples.size() ? r.run->samples.t_s.back() : nan);
+    c.servo = r.run->samples.has_servo();
+    for (const auto& cr : r.run->corner_removal)
+      if (c.servo && cr.corner == corner_id - 1) c.overcut_mm = cr.overcut_mm;
     if (c.corner_index != no_index) {
       c.timing = corner_timing(*r.run, c.corner_index, first_sample_of_moves(*r.run));
       if (c.timing.valid) std::tie(c.i0, c.i1) = transition_window(r.run->samples, c.timing);
@@ -62,6 +69,8 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
     cols.push_back(std::move(c));
   }
   std::string sub = options.scenario_name.empty() ? std::string() : options.scenario_name + "  ·  ";
+  const bool servo = std::any_of(cols.begin(), cols.end(), [](const Column& c) { return c.servo; });
+  if (servo) sub += "under the scenario's servo: |c − Q| of the actual wheel centre, dashed orange: of the command  ·  ";
   sub += "time from A of each transition; y ranges shared across a row (unless marked own y scale)";
   page.set_title("Corner " + std::to_string(corner_id) + " under each strategy", sub);
   const Rect area = page.content_area();
@@ -90,6 +99,7 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
     if (std::isfinite(c.cycle_s)) head += fmt::format(": cycle {} s", fixed(c.cycle_s, 2));
     if (std::isfinite(c.cycle_s) && std::isfinite(cols.front().cycle_s) && k > 0)
       head += fmt::format(" ({:+.2f} %)", 100.0 * (c.cycle_s / cols.front().cycle_s - 1.0));
+    if (std::isfinite(c.overcut_mm)) head += ", tip overcut " + fixed(c.overcut_mm * um_per_mm, 1) + " µm";
     p[0]->set_title(head);
     p[1]->set_title("h_{eq}, a_{e}");
     p[2]->set_title("jerk, finite difference (range: analytic jerk)");
@@ -119,6 +129,12 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
     const double dur = c.timing.t_e - c.timing.t_a;
     for (Axes* a : p) a->add_band({0.0, dur, "", corner_color(cr.id), 0.10});
     p[0]->plot(t, dq, "|c − Q|", palette::blue).line_width = 2.0;
+    if (c.servo) {
+      std::vector<double> dq_cmd;
+      for (std::size_t i = c.i0; i < c.i1; ++i) dq_cmd.push_back((Vec2(smp.x_cmd_mm[i], smp.y_cmd_mm[i]) - cr.q).norm());
+      // unlabelled: the subtitle says what the dashed line is (the legend stays small)
+      p[0]->plot(t, std::move(dq_cmd), "", palette::orange, LineStyle::dashed);
+    }
     p[0]->add_hline({rt, "R_{T}", palette::dark_grey, LineStyle::dashed});
     if (std::isfinite(d)) p[0]->add_hline({rt + d, "R_{T} + d", palette::dark_grey, LineStyle::dotted});
     for (std::size_t j = 0; j < c.timing.names.size(); ++j) {
@@ -185,6 +201,10 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
 
   std::string foot = "cycle time:";
   for (const Column& c : cols) foot += "   " + c.name + " " + fixed(c.cycle_s, 2) + " s";
+  if (servo) {
+    foot += "      tip overcut of corner " + std::to_string(corner_id) + " (servo):";
+    for (const Column& c : cols) foot += "   " + c.name + " " + fixed(c.overcut_mm * um_per_mm, 1) + " µm";
+  }
   page.add_text({area.x, area.y + area.height - foot_h + 6, area.width, foot_h}, foot, TextOptions{12.5});
   return page.render();
 }

@@ -37,6 +37,28 @@ constexpr double um_per_mm = 1000.0;
 /// Clearances above this (mm) are plotted in mm rather than µm.
 constexpr double mm_clearance_threshold = 2.0;
 
+/// With a servo: the commanded tip clearance |c_cmd − Q| − R_T beside the
+/// actual one (dq_cmd: |c_cmd − Q| from sample i0, k: mm to the panel's
+/// unit), and in the title the overcut the lag causes: the machine's tip
+/// overcut (corner_removal) less the command's over the transition.
+void servo_clearance(const sim::RunResult& run, const planner::CornerRecord& c, const CornerTiming& tm,
+                     std::size_t i0, const std::vector<double>& t, const std::vector<double>& dq_cmd, double k,
+                     Axes& clear) {
+  const double rt = run.path.params.wheel.radius_mm;
+  std::vector<double> cmd;
+  cmd.reserve(dq_cmd.size());
+  for (double d : dq_cmd) cmd.push_back((d - rt) * k);
+  double cmd_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = tm.i_a; i < tm.i_e && i >= i0 && i - i0 < dq_cmd.size(); ++i)
+    cmd_min = std::min(cmd_min, dq_cmd[i - i0] - rt);
+  const double cmd_over = std::isfinite(cmd_min) ? std::max(0.0, -cmd_min) : 0.0;
+  clear.plot(t, std::move(cmd), "clearance, commanded", palette::orange, LineStyle::dashed);
+  for (const auto& cr : run.corner_removal)
+    if (cr.corner == c.id - 1)
+      clear.set_title("Tip clearance |c − Q| − R_{T}, overcut; servo lag overcut " +
+                      fixed((cr.overcut_mm - cmd_over) * um_per_mm, 2) + " µm");
+}
+
 }  // namespace
 
 Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, const ReportOptions& options) {
@@ -94,6 +116,11 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
   std::vector<double> dq;
   dq.reserve(t.size());
   for (std::size_t i = i0; i < i1; ++i) dq.push_back((Vec2(smp.x_mm[i], smp.y_mm[i]) - c.q).norm());
+  // with a servo, x_mm/y_mm are the actual centre: the command beside it
+  const bool servo = smp.has_servo();
+  std::vector<double> dq_cmd;
+  if (servo)
+    for (std::size_t i = i0; i < i1; ++i) dq_cmd.push_back((Vec2(smp.x_cmd_mm[i], smp.y_cmd_mm[i]) - c.q).norm());
 
   const Rgb col = corner_color(c.id);
   for (Axes* ax : {&dist, &depth, &clear}) {
@@ -105,8 +132,11 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
     const auto [lo, hi] = focus_range(dq, ja, je, {rt, rt + d});
     dist.set_y_limits(lo, hi);
   }
-  Series& ds = dist.plot(t, dq, "|c − Q|", palette::blue);
+  Series& ds = dist.plot(t, dq, servo ? "|c − Q| actual" : "|c − Q|", palette::blue);
   ds.line_width = 2.0;
+  if (servo) {
+    dist.plot(t, dq_cmd, "|c_{cmd} − Q| commanded", palette::orange, LineStyle::dashed).line_width = 1.6;
+  }
   dist.add_hline({rt, "R_{T}: wheel edge on Q", palette::dark_grey, LineStyle::dashed});
   if (std::isfinite(d)) dist.add_hline({rt + d, "R_{T} + d: raw tip", palette::dark_grey, LineStyle::dotted});
   for (std::size_t k = 0; k < tm.names.size(); ++k) {
@@ -142,8 +172,9 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
       if (std::isfinite(overcut[i])) over_max = std::max(over_max, overcut[i]);
     const auto [lo, hi] = focus_range(clearance, ja, je, {0.0, over_max});
     clear.set_y_limits(lo, hi);
-    Series& cs = clear.plot(t, std::move(clearance), "clearance", palette::bluish_green);
+    Series& cs = clear.plot(t, std::move(clearance), servo ? "clearance, actual" : "clearance", palette::bluish_green);
     cs.line_width = 2.0;
+    if (servo) servo_clearance(run, c, tm, i0, t, dq_cmd, k, clear);
     clear.plot(t, std::move(overcut), "overcut", palette::vermillion);
     clear.add_hline({0.0, "wheel on the tip", palette::dark_grey, LineStyle::dashed});
     // Minimum clearance over the transition itself.

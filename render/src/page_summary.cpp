@@ -122,6 +122,9 @@ Image render_summary_page(const sim::RunResult& run, const ReportOptions& option
   row("peak |a_{x}|, |a_{y}| (analytic)", sig(kin.peak_accel_x_mm_per_s2, 3) + ", " + sig(kin.peak_accel_y_mm_per_s2, 3) + " mm/s²");
   row("peak |j_{x}|, |j_{y}| (finite diff.)",
       sig(kin.peak_jerk_x_fd_mm_per_s3, 3) + ", " + sig(kin.peak_jerk_y_fd_mm_per_s3, 3) + " mm/s³");
+  if (smp.has_servo())
+    row("servo: max following / contour error",
+        fixed(run.max_following_error_mm, 3) + " mm / " + sig(run.max_contour_error_mm * um_per_mm, 3) + " µm");
   // no wall-clock figures here: the same input must give the same PNG bytes
   // (the real-time factor is in report.json "timing" and on the console)
 

@@ -19,6 +19,7 @@ inline constexpr double page_width = 1600.0;
 inline constexpr double path_page_width = 1800.0, path_page_height = 1100.0;
 inline constexpr double corner_page_height = 1000.0;
 inline constexpr double kinematics_page_height = 1500.0;
+inline constexpr double servo_page_height = 1200.0;
 inline constexpr double depth_page_height = 1000.0;
 inline constexpr double radii_page_height = 800.0;
 inline constexpr double deviation_page_height = 1000.0;

@@ -325,6 +325,13 @@ sim::RunResult make_synthetic_rectangle_run(const SyntheticRunSpec& spec) {
     }
     kin.corners.push_back(ck);
   }
+  if (spec.servo) {
+    sim::apply_servo(*spec.servo, path, s);
+    for (std::size_t i = 0; i < ns; ++i) {
+      run.max_following_error_mm = std::max(run.max_following_error_mm, std::hypot(s.follow_x_mm[i], s.follow_y_mm[i]));
+      run.max_contour_error_mm = std::max(run.max_contour_error_mm, std::abs(s.contour_error_mm[i]));
+    }
+  }
   if (!spec.with_removal) return run;
 
   // Depth metrics shaped like the real ones: d_c on the edges, falling to 0 at
@@ -389,7 +396,12 @@ sim::RunResult make_synthetic_rectangle_run(const SyntheticRunSpec& spec) {
       if (mt.tip_clearance_mm <= tip_contact_mm) cr.tip_contact_length_mm += s.s_mm[i] - s_prev;
       s_prev = s.s_mm[i];
       cr.removed_mm2 += mt.removed_area_mm2;
+      if (s.has_servo()) {
+        cr.max_following_error_mm = std::max(cr.max_following_error_mm, std::hypot(s.follow_x_mm[i], s.follow_y_mm[i]));
+        cr.max_contour_error_mm = std::max(cr.max_contour_error_mm, std::abs(s.contour_error_mm[i]));
+      }
     }
+    cr.overcut_mm = seen ? std::max(0.0, -cr.min_tip_clearance_mm) : 0.0;
     run.corner_removal.push_back(cr);
   }
 

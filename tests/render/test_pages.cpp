@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -128,8 +129,8 @@ TEST_CASE("report page names and options are checked", "[render][report]") {
   REQUIRE_THROWS_AS(page_file_name(PageKind::corners), Error);
   for (PageKind k : all_page_kinds()) CHECK(parse_page_kind(to_string(k)) == k);
   REQUIRE_THROWS_WITH(parse_page_kind("jerk", {"scenario.toml", 3, 9}),
-                      "scenario.toml:3:9: unknown report page 'jerk' (expected path, corners, kinematics, depth, "
-                      "radii, deviation or summary)");
+                      "scenario.toml:3:9: unknown report page 'jerk' (expected path, corners, kinematics, servo, "
+                      "depth, radii, deviation or summary)");
   ReportOptions o;
   o.pixel_scale = 0.0;
   REQUIRE_THROWS_WITH(o.validate(), "report pixel_scale must lie in [0.25, 4], got 0");
@@ -277,6 +278,79 @@ TEST_CASE("degenerate runs render 'no data' pages instead of failing", "[render]
 
 // Not run by default: `test_render "[.preview]"` writes every page of the
 // synthetic run into /tmp/render-preview for a look.
+namespace {
+
+/// The synthetic rectangle under a first-order servo (K_v = 30 1/s, no
+/// feedforward) of the given strategy.
+sim::RunResult synthetic_servo_run(planner::Strategy strategy = planner::Strategy::four_arc) {
+  SyntheticRunSpec spec;
+  spec.strategy = strategy;
+  sim::Servo servo;
+  servo.x.kv_per_s = servo.y.kv_per_s = 30.0;
+  servo.period_s = spec.period_s;
+  spec.servo = servo;
+  return make_synthetic_rectangle_run(spec);
+}
+
+/// Pixels of exactly this colour in image.
+std::size_t pixels_of(const Image& image, Rgb color) {
+  std::size_t n = 0;
+  for (int y = 0; y < image.height_px; ++y)
+    for (int x = 0; x < image.width_px; ++x) n += image.at(x, y) == color;
+  return n;
+}
+
+std::vector<std::string> page_names(const std::vector<EncodedPage>& pages) {
+  std::vector<std::string> out;
+  for (const auto& p : pages) out.push_back(p.file_name);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a run with a servo gets servo.png, and its corner and compare pages show the command",
+          "[render][report][servo]") {
+  const sim::RunResult servo = synthetic_servo_run();
+  REQUIRE(servo.samples.has_servo());
+  REQUIRE(servo.samples.contour_error_mm.size() == servo.samples.size());
+  CHECK(servo.max_following_error_mm > 1.0);  // v / K_v = 2 mm on the edges
+  CHECK(servo.corner_removal.at(0).max_contour_error_mm > 0.0);
+  const ReportOptions o = options();
+  const auto with = page_names(encode_report(servo, o));
+  const auto without = page_names(encode_report(synthetic_run(), o));
+  CHECK(std::count(with.begin(), with.end(), "servo.png") == 1);
+  CHECK(std::count(without.begin(), without.end(), "servo.png") == 0);
+  CHECK(with.size() == without.size() + 1);
+  CHECK(with.back() == "summary.png");
+
+  const Image page = render_servo_page(servo, o);
+  CHECK(page.width_px == 1600);
+  CHECK(page.height_px == 1200);
+  CHECK(encode_png(page) == encode_png(render_servo_page(servo, o)));
+  // the following error (blue, vermillion) and the contour error (bluish green) are drawn
+  CHECK(pixels_of(page, palette::blue) > 40);
+  CHECK(pixels_of(page, palette::vermillion) > 40);
+  CHECK(pixels_of(page, palette::bluish_green) > 1000);
+  // a run without a servo: a page that says so, not a failure
+  const Image none = render_servo_page(synthetic_run(), o);
+  CHECK(none.height_px == 1200);
+  CHECK(pixels_of(none, palette::bluish_green) == 0);
+
+  // the commanded |c − Q| and clearance, dashed orange, only with a servo
+  const Image corner = render_corner_page(servo, 0, o);
+  const Image plain = render_corner_page(synthetic_run(), 0, o);
+  CHECK(pixels_of(corner, palette::orange) > 500);
+  CHECK(pixels_of(plain, palette::orange) < 50);
+  CHECK(encode_png(corner) == encode_png(render_corner_page(servo, 0, o)));
+
+  const sim::RunResult pivot = synthetic_servo_run(planner::Strategy::pivot);
+  const Image compare = render_compare_page({{"four-arc", &servo}, {"pivot", &pivot}}, o, 1);
+  const Image compare_plain = render_compare_page({{"four-arc", &synthetic_run()}}, o, 1);
+  CHECK(compare.height_px == 1150);
+  CHECK(pixels_of(compare, palette::orange) > 500);
+  CHECK(pixels_of(compare_plain, palette::orange) < 50);
+}
+
 TEST_CASE("preview: every page of a synthetic run into /tmp/render-preview", "[.preview]") {
   const sim::RunResult& run = synthetic_run();
   SyntheticRunSpec spec;
@@ -299,5 +373,10 @@ TEST_CASE("preview: every page of a synthetic run into /tmp/render-preview", "[.
   ReportOptions big = options();
   big.pixel_scale = 2.0;
   write_page(render_corner_page(run, 0, big), dir, "corner-01-x2.png");
+  const sim::RunResult servo = synthetic_servo_run(), servo_pivot = synthetic_servo_run(planner::Strategy::pivot);
+  write_page(render_servo_page(servo, options()), dir, "servo.png");
+  write_page(render_corner_page(servo, 0, options()), dir, "corner-01-servo.png");
+  write_page(render_corner_page(servo_pivot, 0, options()), dir, "corner-01-servo-pivot.png");
+  write_compare_page({{"four-arc", &servo}, {"pivot", &servo_pivot}}, options(), dir / "servo", 1);
   CHECK(files.size() == 10);
 }

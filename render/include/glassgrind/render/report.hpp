@@ -17,9 +17,10 @@ namespace glassgrind::render {
 
 /// The pages of a report. corners stands for one corner-NN.png per convex
 /// corner with a transition; compare.png needs several runs and has its own
-/// function (write_compare_page).
-enum class PageKind { path, corners, kinematics, depth, radii, deviation, summary };
-/// "path", "corners", "kinematics", "depth", "radii", "deviation", "summary".
+/// function (write_compare_page). servo is drawn only for a run with a servo
+/// (sim::Samples::has_servo()), and skipped otherwise.
+enum class PageKind { path, corners, kinematics, servo, depth, radii, deviation, summary };
+/// "path", "corners", "kinematics", "servo", "depth", "radii", "deviation", "summary".
 std::string_view to_string(PageKind kind);
 /// Parses the names of to_string; throws glassgrind::Error otherwise.
 PageKind parse_page_kind(std::string_view text, SourceLocation where = {});
@@ -81,6 +82,11 @@ Image render_path_page(const sim::RunResult& run, const ReportOptions& options);
 /// overcut. An index out of range gives a "no data" page.
 Image render_corner_page(const sim::RunResult& run, std::size_t corner_index,
                          const ReportOptions& options);
+/// servo.png: the following error of each axis and the contour error
+/// (positive towards the part) against time with the corners shaded and
+/// numbered, and the contour error over each transition with its tip
+/// overcut. A run without a servo gives a "no servo" page.
+Image render_servo_page(const sim::RunResult& run, const ReportOptions& options);
 /// kinematics.png: X and Y displacement, velocity, acceleration (analytic)
 /// and finite-difference jerk over time with the machine limits dashed and
 /// the corners shaded (the paper's Fig 11).

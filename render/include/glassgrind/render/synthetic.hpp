@@ -9,6 +9,8 @@
 // and the render tests; the numbers are plausible, not simulated.
 #include <glassgrind/sim/run.hpp>
 
+#include <optional>
+
 namespace glassgrind::render {
 
 /// What the synthetic run looks like. Lengths mm, speeds mm/s, times s.
@@ -24,6 +26,11 @@ struct SyntheticRunSpec {
   /// Corner transitions: four-arc (the paper), pivot (an arc of R_T about Q at
   /// v_c2) or extend (to P on the bisector and back, stopping at P).
   planner::Strategy strategy = planner::Strategy::four_arc;
+  /// The machine's servo axes: sim::apply_servo runs over the samples (which
+  /// then hold the actual centre and the servo columns) before the metrics
+  /// and the corners' tip overcut and errors are taken from them. Absent:
+  /// the ideal machine.
+  std::optional<sim::Servo> servo;
   /// Throws glassgrind::Error unless every length, speed, acceleration and the
   /// period are positive and finite and the rectangle is larger than 4 R_T.
   void validate() const;
