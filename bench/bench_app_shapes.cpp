@@ -587,7 +587,7 @@ std::vector<Shape> generated_shapes(const fs::path& dir) {
 /// Every scenario under every one of its strategies.
 std::vector<Shape> scenario_shapes(const fs::path& root) {
   std::vector<Shape> out;
-  for (const fs::path& file : app::find_scenarios(root)) {
+  for (const fs::path& file : app::discover_scenarios({root})) {
     const app::Scenario sc = app::load_scenario(file);
     for (const planner::Strategy s : sc.strategies) {
       Shape sh;

@@ -4,6 +4,7 @@
 #include <glassgrind/app/report.hpp>
 #include <glassgrind/app/runner.hpp>
 
+#include "check_output.hpp"
 #include "subprocess.hpp"
 
 #include <fmt/format.h>
@@ -12,12 +13,13 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <map>
 #include <cmath>
-#include <mutex>
+#include <map>
+#include <numeric>
 #include <ostream>
 #include <regex>
 #include <sstream>
+#include <sys/resource.h>
 #include <thread>
 
 namespace glassgrind::app {
@@ -36,7 +38,16 @@ void from_json(const nlohmann::json& j, CheckRow& r) {
 }
 
 bool ScenarioCheck::pass() const {
-  return error.empty() && std::all_of(rows.begin(), rows.end(), [](const CheckRow& r) { return r.pass; });
+  return resumed ||
+         (error.empty() && std::all_of(rows.begin(), rows.end(), [](const CheckRow& r) { return r.pass; }));
+}
+
+std::string ScenarioCheck::message() const {
+  if (resumed) return "skipped (passed before)";
+  std::string m = error;
+  for (const auto& r : rows)
+    if (!r.pass) m += fmt::format("{}{}: expected {}, got {}", m.empty() ? "" : "; ", r.metric, r.expected, r.actual);
+  return m;
 }
 
 int core_count() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
@@ -51,6 +62,26 @@ void CheckOptions::validate() const {
     throw Error(fmt::format("--filter '{}' is not a valid regular expression: {}", filter, e.what()));
   }
   if (paths.empty()) throw Error("check needs at least one scenario file or folder");
+  if (resume && (!json || *json == "-"))
+    throw Error("--resume needs --json FILE: the previous run's results are read from that file");
+  if (timeout_s < 0 || !std::isfinite(timeout_s))
+    throw Error(fmt::format("--timeout must be 0 (no limit) or a number of seconds, got {}", timeout_s));
+  // no output may be another: each is checked against its own kind only
+  std::vector<std::pair<const char*, fs::path>> outs;
+  if (junit) outs.emplace_back("--junit", *junit);
+  if (json && *json != "-") outs.emplace_back("--json", *json);
+  if (cost_out) outs.emplace_back("--cost-out", *cost_out);
+  else if (cost_cache) outs.emplace_back("--cost-cache", *cost_cache);
+  if (report_root) outs.emplace_back("--reports", *report_root);
+  for (std::size_t i = 0; i < outs.size(); ++i)
+    for (std::size_t k = i + 1; k < outs.size(); ++k) {
+      std::error_code ec;
+      const fs::path a = fs::weakly_canonical(fs::absolute(outs[i].second), ec);
+      const fs::path b = fs::weakly_canonical(fs::absolute(outs[k].second), ec);
+      if (a == b || (!ec && fs::exists(a, ec) && fs::equivalent(a, b, ec)))
+        throw Error(fmt::format("{} and {} name the same file {}: give each its own", outs[i].first, outs[k].first,
+                                outs[i].second.string()));
+    }
 }
 
 namespace {
@@ -186,64 +217,13 @@ void update_expectations(const Scenario& sc, const std::vector<double>& measured
 
 namespace {
 
-std::string xml_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') o += ' ';
-        else o += c;
-    }
-  }
-  return o;
-}
-
-/// Opens every JUnit report written here: a JUnit file may replace only an earlier one.
-constexpr std::string_view junit_marker = "<testsuites name=\"glassgrind check\"";
-
-std::string junit_xml(const std::vector<ScenarioCheck>& checks) {
-  int failures = 0;
-  double total = 0;
-  for (const auto& c : checks) {
-    failures += c.pass() ? 0 : 1;
-    total += c.wall_time_s;
-  }
-  std::string x = fmt::format(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{} tests=\"{}\" "
-      "failures=\"{}\" time=\"{:.3f}\">\n  <testsuite name=\"scenarios\" tests=\"{}\" failures=\"{}\" "
-      "time=\"{:.3f}\">\n",
-      junit_marker, checks.size(), failures, total, checks.size(), failures, total);
-  for (const auto& c : checks) {
-    x += fmt::format("    <testcase classname=\"scenarios\" name=\"{}\" time=\"{:.3f}\"", xml_escape(c.name),
-                     c.wall_time_s);
-    if (c.pass()) {
-      x += "/>\n";
-      continue;
-    }
-    std::string msg = c.error;
-    for (const auto& r : c.rows)
-      if (!r.pass) msg += fmt::format("{}: expected {}, got {}\n", r.metric, r.expected, r.actual);
-    x += fmt::format(">\n      <failure message=\"{}\">{}</failure>\n    </testcase>\n",
-                     xml_escape(c.error.empty() ? "expectations missed" : c.error), xml_escape(msg));
-  }
-  x += "  </testsuite>\n</testsuites>\n";
-  return x;
-}
-
-}  // namespace
-
-namespace {
-
 nlohmann::json to_json(const ScenarioCheck& c) {
   const nlohmann::json rows = c.rows;
   nlohmann::json inputs = nlohmann::json::array();
   for (const auto& f : c.inputs) inputs.push_back(f.string());
   return {{"name", c.name}, {"file", c.file.string()}, {"rows", rows},     {"error", c.error},
-          {"skipped", c.skipped}, {"inputs", inputs}, {"wall_time_s", c.wall_time_s}};
+          {"skipped", c.skipped}, {"inputs", inputs}, {"wall_time_s", c.wall_time_s},
+          {"cpu_time_s", c.cpu_time_s}};
 }
 
 ScenarioCheck from_json(const nlohmann::json& j) {
@@ -255,6 +235,7 @@ ScenarioCheck from_json(const nlohmann::json& j) {
   c.skipped = j.at("skipped").get<bool>();
   for (const auto& f : j.at("inputs")) c.inputs.emplace_back(f.get<std::string>());
   c.wall_time_s = j.at("wall_time_s").get<double>();
+  c.cpu_time_s = j.value("cpu_time_s", 0.0);
   return c;
 }
 
@@ -275,9 +256,13 @@ ScenarioCheck check_file_isolated(const fs::path& file, const CheckOptions& o) {
   if (o.report_root) argv.insert(argv.end(), {"--reports", o.report_root->string(), "--samples", to_string(o.samples)});
   const auto t0 = std::chrono::steady_clock::now();
   const ChildOutcome child = run_child(argv, o.timeout_s);
+  // the time the shard spent on it, process start included: what balancing needs
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (child.exit_code == 0 && !child.timed_out) {
     try {
-      return from_json(nlohmann::json::parse(child.out));
+      ScenarioCheck c = from_json(nlohmann::json::parse(child.out));
+      c.wall_time_s = seconds;
+      return c;
     } catch (const std::exception&) {
       // falls through: an unreadable result is a failure of the run
     }
@@ -285,9 +270,11 @@ ScenarioCheck check_file_isolated(const fs::path& file, const CheckOptions& o) {
   ScenarioCheck c;
   c.name = default_scenario_name(file);
   c.file = file;
+  c.inputs = {file};
+  c.timed_out = child.timed_out;
   c.error = fmt::format("the scenario's run failed ({})", child.describe(o.timeout_s));
   if (const std::string t = tail_lines(child.err, 3); !t.empty()) c.error += ": " + t;
-  c.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.wall_time_s = seconds;
   return c;
 }
 
@@ -318,71 +305,196 @@ ScenarioCheck check_file(const fs::path& file, const CheckOptions& o) {
 }
 
 std::string check_file_json(const fs::path& file, const CheckOptions& options) {
-  return to_json(check_file(file, options)).dump() + "\n";
+  ScenarioCheck c = check_file(file, options);
+  // this process runs one scenario: its CPU time so far is that scenario's
+  // cost, start-up included
+  rusage self{};
+  if (::getrusage(RUSAGE_SELF, &self) == 0)
+    c.cpu_time_s = static_cast<double>(self.ru_utime.tv_sec + self.ru_stime.tv_sec) +
+                   1e-6 * static_cast<double>(self.ru_utime.tv_usec + self.ru_stime.tv_usec);
+  return to_json(c).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-int run_check(const CheckOptions& o, std::ostream& out) {
-  o.validate();
-  std::vector<fs::path> files;
-  for (const auto& p : o.paths) {
-    auto f = find_scenarios(p);
-    files.insert(files.end(), f.begin(), f.end());
-  }
-  // no output may hold, or be, a scenario file
-  if (o.report_root) refuse_to_overwrite(*o.report_root, files);
-  if (o.junit) refuse_to_overwrite(*o.junit, files);
-  std::vector<fs::path> mine;
-  for (std::size_t i = 0; i < files.size(); ++i)
-    if (static_cast<int>(i % static_cast<std::size_t>(o.shard_count)) == o.shard_index - 1)
-      mine.push_back(files[i]);
+namespace {
 
-  std::vector<ScenarioCheck> all(mine.size());
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < mine.size(); i = next++)
-      all[i] = o.executable.empty() ? check_file(mine[i], o) : check_file_isolated(mine[i], o);
-  };
-  std::vector<std::thread> pool;
-  const int jobs = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, mine.size())));
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  std::vector<ScenarioCheck> checks;
-  std::vector<fs::path> inputs;
-  for (auto& c : all) {
-    inputs.insert(inputs.end(), c.inputs.begin(), c.inputs.end());
-    if (!c.skipped) checks.push_back(std::move(c));
+/// The scenarios whose name the filter matches. Each is loaded here for its
+/// name (a scenario that cannot be loaded has its folder's: its run then
+/// reports why).
+std::vector<fs::path> select_by_name(const std::vector<fs::path>& files, const std::string& filter) {
+  const std::regex re(filter);
+  std::vector<fs::path> out;
+  for (const auto& f : files) {
+    std::string name;
+    try {
+      name = load_scenario(f).name;
+    } catch (const std::exception&) {
+      name = default_scenario_name(f);
+    }
+    if (std::regex_search(name, re)) out.push_back(f);
   }
-  if (o.report_root) {  // two scenarios of one name would share a report folder
-    std::map<std::string, int> seen;
-    for (const auto& c : checks) ++seen[report_folder_name(c.name)];
-    for (auto& c : checks)
-      if (const std::string f = report_folder_name(c.name); seen[f] > 1 && c.error.empty())
-        c.error = fmt::format("{} scenarios write their report to the folder '{}': give each its own name",
-                              seen[f], f);
-  }
-  if (o.junit) refuse_to_overwrite(*o.junit, inputs);  // part programs too
+  return out;
+}
 
-  int missed = 0, rows = 0;
+std::string list_paths(const std::vector<fs::path>& paths) {
+  std::string s;
+  for (std::size_t i = 0; i < paths.size() && i < 3; ++i) s += (i ? ", " : "") + paths[i].string();
+  if (paths.size() > 3) s += fmt::format(" and {} more", paths.size() - 3);
+  return s;
+}
+
+void print_table(const std::vector<ScenarioCheck>& checks, const CheckOptions& o, std::ostream& out, int& missed,
+                 int& resumed) {
+  int rows = 0;
+  missed = resumed = 0;
   out << fmt::format("{:<26} {:<44} {:<28} {:<24} {}\n", "scenario", "metric", "expected", "actual", "result");
   out << std::string(130, '-') << "\n";
   for (const auto& c : checks) {
+    if (c.resumed) {
+      ++resumed;
+      if (!o.quiet)
+        out << fmt::format("{:<26} {:<44} {:<28} {:<24} {}\n", c.name, "(run)", "", "", "skipped (passed before)");
+      continue;
+    }
+    if (o.verbose)
+      out << fmt::format("{:<26} {:<44} {:<28} {:<24} {}\n", c.name, "(time)",
+                         fmt::format("{:.2f} s wall", c.wall_time_s), fmt::format("{:.2f} s CPU", c.cpu_time_s), "");
     if (!c.error.empty())
       out << fmt::format("{:<26} {:<44} {:<28} {:<24} {}\n", c.name, "(run)", "runs", "error", "FAIL")
           << fmt::format("    {}\n", c.error);
     for (const auto& r : c.rows) {
       ++rows;
       std::string actual = r.actual.size() > 24 ? r.actual.substr(0, 21) + "..." : r.actual;
+      if (o.quiet && r.pass) continue;
       out << fmt::format("{:<26} {:<44} {:<28} {:<24} {}\n", c.name, r.metric, r.expected, actual,
                          r.pass ? "ok" : "MISS");
       if (!r.pass && r.actual.size() > 24) out << fmt::format("    got: {}\n", r.actual);
     }
     if (!c.pass()) ++missed;
   }
-  const int passed = static_cast<int>(checks.size()) - missed;
-  out << fmt::format("\n{} scenarios, {} expectations checked\ncheck: {} passed, {} failed\n", checks.size(), rows,
-                     passed, missed);
+  const int ran = static_cast<int>(checks.size()) - resumed;
+  out << fmt::format("\n{} scenarios, {} expectations checked\ncheck: {} passed, {} failed", ran, rows,
+                     ran - missed, missed);
+  if (resumed > 0) out << fmt::format(", {} skipped (passed before)", resumed);
+  out << "\n";
+}
+
+}  // namespace
+
+int run_check(const CheckOptions& o, std::ostream& out, std::ostream* json_stdout) {
+  o.validate();
+  std::vector<fs::path> files = discover_scenarios(o.paths);
+  // no output may hold, or be, a scenario file
+  for (const auto* p : {&o.report_root, &o.junit, &o.cost_cache, &o.cost_out})
+    if (*p) refuse_to_overwrite(**p, files);
+  if (o.json && *o.json != "-") refuse_to_overwrite(*o.json, files);
+  if (!o.filter.empty()) {
+    const std::size_t found = files.size();
+    files = select_by_name(files, o.filter);
+    if (files.empty())
+      throw Error(fmt::format("--filter '{}' matches none of the {} scenarios found under {}", o.filter, found,
+                              list_paths(o.paths)));
+  }
+
+  // the shards: every one computes the same split from the same costs
+  std::vector<std::string> keys;
+  for (const auto& f : files) keys.push_back(cost_key(f));
+  const CostCache cache = o.cost_cache ? CostCache::load(*o.cost_cache) : CostCache{};
+  std::size_t known = 0;
+  const std::vector<double> costs = scenario_costs(keys, files, cache, known);
+  const std::vector<int> shard_of = assign_shards(costs, o.shard_count);
+  std::vector<std::size_t> mine;  // indices into files, in path order
+  for (std::size_t i = 0; i < files.size(); ++i)
+    if (shard_of[i] == o.shard_index - 1) mine.push_back(i);
+  // run the longest first: the last to finish is then a short one
+  std::vector<std::size_t> run_order(mine.size());
+  std::iota(run_order.begin(), run_order.end(), std::size_t{0});
+  std::stable_sort(run_order.begin(), run_order.end(),
+                   [&](std::size_t a, std::size_t b) { return costs[mine[a]] > costs[mine[b]]; });
+
+  ResultsHeader header;
+  header.shard_index = o.shard_index;
+  header.shard_count = o.shard_count;
+  header.scenarios = mine.size();
+  header.suite = files.size();
+  header.partition = partition_digest(keys, shard_of);
+  header.balanced_by = o.cost_cache ? fmt::format("cost cache {} ({} of {} known)", o.cost_cache->string(), known,
+                                                  files.size())
+                                    : std::string("estimate (bytes of each scenario's files)");
+  header.resume = o.resume;
+  const std::map<std::string, std::string> passed = o.resume ? passed_in_results(*o.json)
+                                                             : std::map<std::string, std::string>{};
+
+  ResultStream stream(o, json_stdout, header);
+  std::vector<ScenarioCheck> all(mine.size());
+  std::vector<std::size_t> to_run;
+  for (const std::size_t k : run_order) {
+    const std::size_t i = mine[k];
+    if (const auto it = passed.find(keys[i]); it != passed.end()) {
+      ScenarioCheck& c = all[k];
+      c.name = it->second.empty() ? default_scenario_name(files[i]) : it->second;
+      c.file = files[i];
+      c.resumed = true;
+      stream.add(k, c);
+    } else {
+      to_run.push_back(k);
+    }
+  }
+  CheckOptions child = o;
+  child.filter.clear();  // the selection is made
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t n = next++; n < to_run.size(); n = next++) {
+      const std::size_t k = to_run[n];
+      const fs::path& f = files[mine[k]];
+      all[k] = o.executable.empty() ? check_file(f, child) : check_file_isolated(f, child);
+      stream.add(k, all[k]);
+    }
+  };
+  std::vector<std::thread> pool;
+  const int jobs = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, to_run.size())));
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  if (o.report_root) {  // two scenarios of one name would share a report folder
+    std::map<std::string, int> seen;
+    for (const auto& c : all)
+      if (!c.skipped && !c.resumed) ++seen[report_folder_name(c.name)];
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (ScenarioCheck& c = all[k]; !c.skipped && !c.resumed && c.error.empty())
+        if (const std::string f = report_folder_name(c.name); seen[f] > 1) {
+          c.error = fmt::format("{} scenarios write their report to the folder '{}': give each its own name",
+                                seen[f], f);
+          stream.add(k, c);  // the record that supersedes the first
+        }
+  }
+  std::string output_error;
+  try {
+    stream.finish();
+  } catch (const Error& e) {
+    output_error = e.what();
+  }
+
+  std::vector<ScenarioCheck> checks;
+  std::map<std::string, double> seconds;
+  for (auto& c : all) {
+    if (c.skipped) continue;
+    if (!c.resumed) seconds[cost_key(c.file)] = c.cpu_time_s > 0 ? c.cpu_time_s : c.wall_time_s;
+    checks.push_back(std::move(c));
+  }
+  int missed = 0, resumed = 0;
+  print_table(checks, o, out, missed, resumed);
+  if (o.shard_count > 1)
+    out << fmt::format("shard {}/{}: {} of the {} scenarios, balanced by {}; partition {}\n", o.shard_index,
+                       o.shard_count, mine.size(), files.size(), header.balanced_by, header.partition);
   if (o.update) out << "expectations rewritten from the results: review the diff (git diff scenarios/)\n";
-  if (o.junit) write_file_atomic(*o.junit, junit_xml(checks), {junit_marker, "JUnit report of glassgrind check"});
+  if (const auto& file = o.cost_out ? o.cost_out : o.cost_cache; file && !seconds.empty()) {
+    try {
+      CostCache::merge_into(*file, seconds);
+    } catch (const Error& e) {
+      if (output_error.empty()) output_error = e.what();
+    }
+  }
+  if (!output_error.empty()) throw Error(output_error);
   return missed;
 }
 

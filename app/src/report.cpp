@@ -171,6 +171,9 @@ json params_json(const planner::PlanParams& p) {
             {"accel_x_mm_per_s2", p.machine.accel_x_mm_per_s2},
             {"accel_y_mm_per_s2", p.machine.accel_y_mm_per_s2},
             {"jerk_limit_mm_per_s3", p.machine.jerk_limit_mm_per_s3},
+            {"feed_profile", planner::to_string(p.machine.feed_profile)},
+            {"jerk_x_mm_per_s3", p.machine.jerk_x_mm_per_s3},
+            {"jerk_y_mm_per_s3", p.machine.jerk_y_mm_per_s3},
             {"period_s", p.machine.period_s}}},
           {"planner",
            {{"strategy", planner::to_string(p.planner.strategy)},
@@ -218,6 +221,7 @@ constexpr planner::JointKind all_kinds[] = {planner::JointKind::line_line, plann
 constexpr planner::Strategy all_strategies[] = {planner::Strategy::four_arc, planner::Strategy::pivot,
                                                 planner::Strategy::extend};
 constexpr planner::AccelModel all_accel_models[] = {planner::AccelModel::paper, planner::AccelModel::axis};
+constexpr planner::FeedProfile all_feed_profiles[] = {planner::FeedProfile::trapezoid, planner::FeedProfile::s_curve};
 constexpr sim::Quantity all_quantities[] = {sim::Quantity::speed, sim::Quantity::accel, sim::Quantity::jerk};
 
 planner::PlanParams to_params(const Field& j) {
@@ -232,6 +236,12 @@ planner::PlanParams to_params(const Field& j) {
   p.machine.accel_y_mm_per_s2 = m.at("accel_y_mm_per_s2").number();
   p.machine.jerk_limit_mm_per_s3 = m.at("jerk_limit_mm_per_s3").number();
   p.machine.period_s = m.at("period_s").number();
+  // written since the s-curve profile; older reports are trapezoid plans
+  if (m.has("feed_profile")) {
+    p.machine.feed_profile = parse_enum(m.at("feed_profile"), all_feed_profiles, "feed profile");
+    p.machine.jerk_x_mm_per_s3 = m.at("jerk_x_mm_per_s3").number();
+    p.machine.jerk_y_mm_per_s3 = m.at("jerk_y_mm_per_s3").number();
+  }
   const Field pl = j.at("planner");
   p.planner.strategy = parse_enum(pl.at("strategy"), all_strategies, "strategy");
   p.planner.accel_model = parse_enum(pl.at("accel_model"), all_accel_models, "acceleration model");
@@ -289,8 +299,10 @@ planner::Move to_move(const Field& j, int n_corners, int n_segments) {
   return m;
 }
 
+/// A corner of report.json; servo: the run had a servo, and the corner gets
+/// its tip overcut and the servo's errors over its transition (from r).
 json corner_json(const planner::CornerRecord& c, const sim::CornerKinematics* k,
-                 const sim::CornerRemoval* r, const removal::CornerShape* shape) {
+                 const sim::CornerRemoval* r, const removal::CornerShape* shape, bool servo = false) {
   json j{{"id", c.id},
          {"convexity", planner::to_string(c.convexity)},
          {"kind", planner::to_string(c.kind)},
@@ -338,6 +350,11 @@ json corner_json(const planner::CornerRecord& c, const sim::CornerKinematics* k,
                     {"tip_clearance_at_e_mm", r->tip_clearance_at_e_mm},
                     {"tip_contact_length_mm", r->tip_contact_length_mm},
                     {"removed_mm2", r->removed_mm2}};
+    if (servo) {
+      j["overcut_mm"] = r->overcut_mm;
+      j["max_contour_error_mm"] = r->max_contour_error_mm;
+      j["max_following_error_mm"] = r->max_following_error_mm;
+    }
   }
   if (shape) {
     j["shape"] = {{"stock_near_tip_mm2", shape->stock_near_tip_mm2},
@@ -411,10 +428,22 @@ json violation_json(const sim::Violation& v) {
 
 }  // namespace
 
+json plan_json(const planner::ToolPath& path) {
+  json corners = json::array();
+  for (const auto& c : path.corners) corners.push_back(corner_json(c, nullptr, nullptr, nullptr));
+  return {{"params", params_json(path.params)},
+          {"corners", std::move(corners)},
+          {"length_mm", path.length_mm()},
+          {"moves", path.moves.size()},
+          {"cycle_time_s", path.duration_s()}};
+}
+
 json run_json(const sim::RunResult& r) {
   const auto& s = r.samples;
   const auto& k = r.kinematics;
   json corners = json::object();
+  // the servo's numbers only when the run had one (older reports have none)
+  const bool servo = r.samples.has_servo() || r.max_following_error_mm > 0.0;
   double max_angle_error = 0.0;
   int fallbacks = 0, convex = 0;
   double tip_contact = 0.0;
@@ -433,7 +462,7 @@ json run_json(const sim::RunResult& r) {
     if (cr) tip_contact += cr->tip_contact_length_mm;
     fallbacks += c.fallback ? 1 : 0;
     convex += c.convexity == planner::Convexity::convex ? 1 : 0;
-    corners[std::to_string(c.id)] = corner_json(c, ck, cr, cs);
+    corners[std::to_string(c.id)] = corner_json(c, ck, cr, cs, servo);
   }
   // Cycle k runs from sample k−1 to sample k: it counts as cutting only if
   // neither end lies in the lead-in or lead-out (the plunge removes a lens).
@@ -521,6 +550,12 @@ json run_json(const sim::RunResult& r) {
            for (const auto& ring : r.shape.remaining_rings) rings.push_back(polygon(ring));
            return rings;
          }()}}}};
+  if (servo) {
+    out["summary"]["max_contour_error_mm"] = r.max_contour_error_mm;
+    out["summary"]["max_following_error_mm"] = r.max_following_error_mm;
+    out["summary"]["median_contour_error_on_edges_mm"] = r.median_contour_error_on_edges_mm;
+    out["summary"]["median_following_error_on_edges_mm"] = r.median_following_error_on_edges_mm;
+  }
   return out;
 }
 
@@ -631,6 +666,10 @@ sim::RunResult read_run(const Field& rj) {
       cr.tip_clearance_at_e_mm = m.at("tip_clearance_at_e_mm").number();
       cr.tip_contact_length_mm = m.at("tip_contact_length_mm").number();
       cr.removed_mm2 = m.at("removed_mm2").number();
+      // with a servo only (schema-version-2 reports written before it have none)
+      cr.overcut_mm = c.has("overcut_mm") ? c.at("overcut_mm").number() : std::max(0.0, -cr.min_tip_clearance_mm);
+      if (c.has("max_contour_error_mm")) cr.max_contour_error_mm = c.at("max_contour_error_mm").number();
+      if (c.has("max_following_error_mm")) cr.max_following_error_mm = c.at("max_following_error_mm").number();
       r.corner_removal.push_back(cr);
     }
     if (c.has("shape")) {
@@ -690,6 +729,12 @@ sim::RunResult read_run(const Field& rj) {
   r.shape.conservation_error_rel = sm.at("conservation_error_rel").number();
   r.shape.max_undercut_mm = sm.at("max_undercut_mm").number();
   r.shape.max_overcut_mm = sm.at("max_deviation_overcut_mm").number();
+  if (sm.has("max_contour_error_mm")) r.max_contour_error_mm = sm.at("max_contour_error_mm").number();
+  if (sm.has("max_following_error_mm")) r.max_following_error_mm = sm.at("max_following_error_mm").number();
+  if (sm.has("median_contour_error_on_edges_mm"))
+    r.median_contour_error_on_edges_mm = sm.at("median_contour_error_on_edges_mm").number();
+  if (sm.has("median_following_error_on_edges_mm"))
+    r.median_following_error_on_edges_mm = sm.at("median_following_error_on_edges_mm").number();
   const Field shape = rj.at("shape");
   r.shape.part_polygon = to_polygon(shape.at("part_polygon"));
   r.shape.blank_polygon = to_polygon(shape.at("blank_polygon"));

@@ -46,6 +46,7 @@ std::string lower_extension(const fs::path& p) {
 std::vector<fs::path> scenario_inputs(const Scenario& sc) {
   std::vector<fs::path> inputs{sc.file, sc.part_program};
   if (sc.blank_program) inputs.push_back(*sc.blank_program);
+  inputs.insert(inputs.end(), sc.profiles.begin(), sc.profiles.end());
   return inputs;
 }
 
@@ -255,11 +256,12 @@ ScenarioResult run_scenario(const Scenario& sc, const Progress& progress,
   const auto t0 = std::chrono::steady_clock::now();
   ScenarioResult out;
   out.scenario = sc;
-  Part part = read_part(sc.part_program, sc.dxf_layer, sc.dxf_contour_index);
+  Part part = read_part(sc.part_program, sc.dxf_layer, sc.dxf_contour_index, sc.part_format);
   out.notes = part.notes;
   sim::RunOptions ro;
   ro.engine = sc.engine;
   ro.with_removal = sc.with_removal;
+  ro.servo = sc.servo;
   if (sc.blank_program) ro.blank = read_part(*sc.blank_program).contour;
   std::vector<planner::ToolPath> paths;
   for (const planner::Strategy strategy : sc.strategies) {
@@ -453,7 +455,7 @@ FolderKind report_folder_kind() { return {"glassgrind report folder", is_report_
 namespace {
 /// A folder holding only pages that render writes.
 bool is_pages_folder(const fs::path& dir) {
-  static const std::regex page_name(R"((path|kinematics|depth|radii|deviation|summary|compare|corner-\d+)\.png)");
+  static const std::regex page_name(R"((path|kinematics|depth|radii|deviation|summary|compare|servo|corner-\d+)\.png)");
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec))
     if (!e.is_regular_file(ec) || e.is_symlink(ec) || !std::regex_match(e.path().filename().string(), page_name))
@@ -484,7 +486,8 @@ std::vector<std::string> render_report_dir(const fs::path& report_dir, const fs:
   std::vector<std::string> notes;
   if (!has_samples(rep.samples[0]))
     notes.push_back(fmt::format("{} holds no samples (written with --samples none): corner-NN.png, kinematics.png, "
-                                "depth.png, summary.png and compare.png are drawn from them and were not rendered",
+                                "depth.png, servo.png, summary.png and compare.png are drawn from them and were not "
+                                "rendered",
                                 (report_dir / "report.json").string()));
   else if (!with_samples)
     notes.push_back("a strategy's samples were not written: compare.png is drawn from them and was not rendered");

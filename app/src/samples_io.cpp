@@ -36,6 +36,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <limits>
 
 namespace glassgrind::app {
@@ -50,6 +51,12 @@ const std::string_view samples_header =
     "jx_mm_per_s3,jy_mm_per_s3,vx_fd_mm_per_s,vy_fd_mm_per_s,ax_fd_mm_per_s2,ay_fd_mm_per_s2,"
     "jx_fd_mm_per_s3,jy_fd_mm_per_s3,move,corner,phase,removed_area_mm2,h_eq_mm,q_w_mm2_per_s,"
     "volume_rate_mm3_per_s,a_e_mm,contact_arc_mm,tip_distance_mm,tip_clearance_mm,nearest_tip,overcut_mm";
+const std::string_view samples_servo_header =
+    "t_s,s_mm,x_mm,y_mm,speed_mm_per_s,vx_mm_per_s,vy_mm_per_s,ax_mm_per_s2,ay_mm_per_s2,"
+    "jx_mm_per_s3,jy_mm_per_s3,vx_fd_mm_per_s,vy_fd_mm_per_s,ax_fd_mm_per_s2,ay_fd_mm_per_s2,"
+    "jx_fd_mm_per_s3,jy_fd_mm_per_s3,move,corner,phase,removed_area_mm2,h_eq_mm,q_w_mm2_per_s,"
+    "volume_rate_mm3_per_s,a_e_mm,contact_arc_mm,tip_distance_mm,tip_clearance_mm,nearest_tip,overcut_mm,"
+    "x_cmd_mm,y_cmd_mm,vx_act_mm_per_s,vy_act_mm_per_s,follow_x_mm,follow_y_mm,contour_error_mm";
 const std::string_view deviation_header = "s_mm,x_mm,y_mm,undercut_mm,overcut_mm";
 
 namespace {
@@ -77,6 +84,10 @@ constexpr int area_decimals = 12;
 /// 7.7e-9 of d_c = 0.13 mm and a thousandth of the 1e-6 mm tip-contact
 /// tolerance (a straight edge's h_eq = d_c stays exact to the digit).
 constexpr int depth_decimals = 9;
+/// Servo errors: following error and contour error (mm): 1e-9 mm, as the
+/// depths they are compared with (a 27 µm lag overcut is kept to 4e-8 of
+/// itself, so the closed-form checks at 1 % see no rounding).
+constexpr int servo_error_decimals = 9;
 /// Removal rates Q'w (mm²/s) and the volume rate (mm³/s): 1e-9, finer than
 /// the area's 1e-12 mm² over T_s = 1 ms.
 constexpr int rate_decimals = 9;
@@ -520,12 +531,22 @@ int parse_integer(std::string_view f, const fs::path& file, int line, int col, l
 
 namespace {
 
-/// Reads the header and each row of a table into row(fields).
+/// One header a table may have, and the fields of its rows.
+struct TableLayout {
+  std::string_view header;
+  int columns = 0;
+};
+
+/// Reads the header, which must be one of layouts (its index goes to
+/// `layout` before the first row), and each row of a table into row(fields).
 template <class Row>
-std::size_t read_table(TableReader& in, std::string_view header, int columns, Row row) {
+std::size_t read_table(TableReader& in, std::initializer_list<TableLayout> layouts, std::size_t& layout, Row row) {
   std::string_view line;
   if (!in.next(line)) throw Error("empty file: expected the CSV header", {in.file().string(), 1, 1});
-  if (line != header) throw Error("unexpected CSV header", {in.file().string(), 1, 1});
+  const auto it = std::find_if(layouts.begin(), layouts.end(), [&](const TableLayout& l) { return l.header == line; });
+  if (it == layouts.end()) throw Error("unexpected CSV header", {in.file().string(), 1, 1});
+  layout = static_cast<std::size_t>(it - layouts.begin());
+  const int columns = it->columns;
   std::size_t rows = 0;
   while (in.next(line)) {
     if (line.empty()) continue;
@@ -560,7 +581,12 @@ void read_samples_table(const TableSource& source, const SampleBounds& b, sim::R
     s.reserve(n);
     if (b.with_removal) r.metrics.reserve(n);
   }
-  const std::size_t rows = read_table(in, samples_header, samples_columns, [&](RowFields& f) {
+  // the servo columns follow the others when the run had a servo
+  std::size_t layout = 0;
+  bool any_contour = false;
+  const std::initializer_list<TableLayout> layouts = {{samples_header, samples_columns},
+                                                      {samples_servo_header, samples_servo_columns}};
+  const std::size_t rows = read_table(in, layouts, layout, [&](RowFields& f) {
     s.t_s.push_back(f.number());
     s.s_mm.push_back(f.number());
     s.x_mm.push_back(f.number());
@@ -602,15 +628,29 @@ void read_samples_table(const TableSource& source, const SampleBounds& b, sim::R
                         : parse_integer(tip, sf, in.line_no(), f.column(), -1, b.n_convex - 1, "nearest_tip");
     m.overcut_mm = f.number();
     if (b.with_removal) r.metrics.push_back(m);
+    if (layout == 0) return;
+    s.x_cmd_mm.push_back(f.number());
+    s.y_cmd_mm.push_back(f.number());
+    s.vx_act_mm_per_s.push_back(f.number());
+    s.vy_act_mm_per_s.push_back(f.number());
+    s.follow_x_mm.push_back(f.number());
+    s.follow_y_mm.push_back(f.number());
+    // empty where the run computed none (sim::ContourError::skip)
+    const std::string_view ce = f.text();
+    any_contour = any_contour || !ce.empty();
+    s.contour_error_mm.push_back(ce.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                            : parse_number(ce, sf, in.line_no(), f.column()));
   });
   check_rows(source, rows);
+  if (!any_contour) s.contour_error_mm.clear();
 }
 
 void read_deviation_table(const TableSource& source, removal::FinalShape& shape) {
   TableReader in(source);
   if (source.compressed)
     shape.deviation.reserve(std::min(source.rows, source.max_csv_bytes / min_row_bytes(deviation_columns)));
-  const std::size_t rows = read_table(in, deviation_header, deviation_columns, [&](RowFields& f) {
+  std::size_t layout = 0;
+  const std::size_t rows = read_table(in, {{deviation_header, deviation_columns}}, layout, [&](RowFields& f) {
     removal::DeviationSample x;
     x.s_mm = f.number();
     const double px = f.number();
@@ -632,7 +672,9 @@ void write_samples(const sim::RunResult& r, const SampleSelection& sel, TableWri
   const double period = r.path.params.machine.period_s;
   const double thickness = r.path.params.process.glass_thickness_mm;
   const int td = time_decimals(period);
-  w.text(samples_header);
+  const bool servo = s.has_servo();
+  const bool contour = s.contour_error_mm.size() == s.size();
+  w.text(servo ? samples_servo_header : samples_header);
   w.end_row();
   const std::size_t n = s.size();
   // one field and the comma after it
@@ -684,6 +726,16 @@ void write_samples(const sim::RunResult& r, const SampleSelection& sel, TableWri
       w.fixed(m.overcut_mm, depth_decimals);
     } else {
       w.text(",,,,,,,,,,");
+    }
+    if (servo) {
+      w.comma();
+      num(s.x_cmd_mm[i], length_decimals);
+      num(s.y_cmd_mm[i], length_decimals);
+      num(s.vx_act_mm_per_s[i], speed_decimals);
+      num(s.vy_act_mm_per_s[i], speed_decimals);
+      num(s.follow_x_mm[i], servo_error_decimals);
+      num(s.follow_y_mm[i], servo_error_decimals);
+      if (contour) w.fixed(s.contour_error_mm[i], servo_error_decimals);
     }
     w.end_row();
   }
@@ -766,6 +818,10 @@ void round_to_table_precision(sim::RunResult& r) {
     col(*v, speed_decimals);
   for (auto* v : {&s.ax_mm_per_s2, &s.ay_mm_per_s2, &s.ax_fd_mm_per_s2, &s.ay_fd_mm_per_s2}) col(*v, accel_decimals);
   for (auto* v : {&s.jx_mm_per_s3, &s.jy_mm_per_s3, &s.jx_fd_mm_per_s3, &s.jy_fd_mm_per_s3}) col(*v, jerk_decimals);
+  // the servo columns (empty without a servo)
+  for (auto* v : {&s.x_cmd_mm, &s.y_cmd_mm}) col(*v, length_decimals);
+  for (auto* v : {&s.vx_act_mm_per_s, &s.vy_act_mm_per_s}) col(*v, speed_decimals);
+  for (auto* v : {&s.follow_x_mm, &s.follow_y_mm, &s.contour_error_mm}) col(*v, servo_error_decimals);
   if (r.metrics.size() == s.size())
     for (auto& m : r.metrics) {
       m.removed_area_mm2 = rounded(m.removed_area_mm2, area_decimals);

@@ -17,6 +17,11 @@ namespace glassgrind::app::detail {
 extern const std::string_view samples_header;
 /// Fields in a samples row.
 inline constexpr int samples_columns = 30;
+/// The header of a run with a servo: samples_header, then the servo columns
+/// (the command, the actual axis velocity, the following and contour errors).
+extern const std::string_view samples_servo_header;
+/// Fields in a samples row of a run with a servo.
+inline constexpr int samples_servo_columns = 37;
 /// The header line of deviation.csv.
 extern const std::string_view deviation_header;
 /// Fields in a deviation row.

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <glassgrind/app/files.hpp>
+#include <glassgrind/app/param_keys.hpp>
 #include <glassgrind/app/scenario.hpp>
 #include <glassgrind/geometry/vec.hpp>
 
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <string_view>
 
@@ -30,6 +32,8 @@ class Table {
   void allow(std::initializer_list<const char*> keys) {
     for (const char* k : keys) allowed_.insert(k);
   }
+  void allow(std::string_view key) { allowed_.insert(std::string(key)); }
+  const fs::path& file() const { return file_; }
 
   void check_keys() const {
     for (const auto& [key, node] : t_) {
@@ -360,21 +364,272 @@ std::string report_folder_name(std::string_view name) {
   return n.empty() ? std::string("scenario") : n;
 }
 
-Scenario load_scenario(const fs::path& file) {
-  toml::table root;
-  const std::string text = read_file(file, max_scenario_bytes);
+namespace {
+
+/// The keys of one servo axis, in [servo] (both axes) and [servo.x], [servo.y].
+void read_servo_axis(const Table& t, sim::ServoAxis& a) {
+  t.read("kv_per_s", a.kv_per_s, [](double v) { return v > 0; }, "must be > 0");
+  const auto unit = [](double v) { return v >= 0 && v <= 1; };
+  t.read("velocity_feedforward", a.velocity_feedforward, unit, "must lie in [0, 1]");
+  t.read("acceleration_feedforward", a.acceleration_feedforward, unit, "must lie in [0, 1]");
+  if (t.raw().get("bandwidth_hz") && !a.velocity_loop) a.velocity_loop = sim::VelocityLoop{};
+  if (t.raw().get("damping") && !a.velocity_loop)
+    throw Error(fmt::format("{} needs a velocity loop: give {}bandwidth_hz too", t.name("damping"),
+                            t.name("")),
+                t.where("damping"));
+  if (a.velocity_loop) {
+    t.read("bandwidth_hz", a.velocity_loop->bandwidth_hz, [](double v) { return v > 0; }, "must be > 0");
+    t.read("damping", a.velocity_loop->damping, [](double v) { return v > 0 && v <= sim::max_velocity_loop_damping; },
+           fmt::format("must be > 0 and at most {:g}", sim::max_velocity_loop_damping));
+  }
+}
+
+/// The [servo] table, [servo.x] and [servo.y] overriding it per axis;
+/// period_s defaults to the interpolation period T_s. A value the model
+/// refuses (Servo::validate: a gain the period cannot carry) is reported at
+/// the key it names.
+sim::Servo read_servo(const toml::node& n, double interpolation_period_s, const std::optional<sim::Servo>& base,
+                      const fs::path& file) {
+  const toml::table* tt = n.as_table();
+  if (!tt) throw Error("servo must be a table", loc(file, n.source()));
+  Table t(*tt, "servo.", file);
+  t.allow({"kv_per_s", "velocity_feedforward", "acceleration_feedforward", "bandwidth_hz", "damping", "period_s",
+           "x", "y"});
+  t.check_keys();
+  sim::Servo servo = base.value_or(sim::Servo{});
+  if (!base) servo.period_s = interpolation_period_s;
+  t.read("period_s", servo.period_s, [](double v) { return v > 0 && v <= sim::max_servo_period_s; },
+         fmt::format("must be > 0 and at most {:g} s", sim::max_servo_period_s));
+  // the [servo] keys set both axes; [servo.x] and [servo.y] then one each
+  read_servo_axis(t, servo.x);
+  read_servo_axis(t, servo.y);
+  std::optional<Table> axes[2];
+  sim::ServoAxis* const targets[2] = {&servo.x, &servo.y};
+  const char* const names[2] = {"x", "y"};
+  for (int i = 0; i < 2; ++i) {
+    const toml::table* at = t.table(names[i]);
+    if (!at) continue;
+    axes[i].emplace(*at, fmt::format("servo.{}.", names[i]), file);
+    axes[i]->allow({"kv_per_s", "velocity_feedforward", "acceleration_feedforward", "bandwidth_hz", "damping"});
+    axes[i]->check_keys();
+    read_servo_axis(*axes[i], *targets[i]);
+  }
+  try {
+    servo.validate();
+  } catch (const Error& e) {
+    // "servo.<axis>.<key> = …": the key in its axis table, else in [servo]
+    SourceLocation where = loc(file, tt->source());
+    for (int i = 0; i < 2; ++i) {
+      const std::string prefix = fmt::format("servo.{}.", names[i]);
+      if (e.message().rfind(prefix, 0) != 0) continue;
+      const std::string rest = e.message().substr(prefix.size());
+      const std::string key = rest.substr(0, rest.find_first_of(" ="));
+      if (axes[i] && axes[i]->raw().get(key)) where = axes[i]->where(key);
+      else if (t.raw().get(key)) where = t.where(key);
+    }
+    if (e.message().rfind("servo.period_s", 0) == 0) where = t.where("period_s");
+    throw Error(e.message(), where);
+  }
+  return servo;
+}
+
+}  // namespace
+
+namespace {
+
+/// A TOML file of at most max_scenario_bytes, parsed; `what` names it in errors.
+toml::table parse_toml_file(const fs::path& file, std::string_view what) {
+  const std::string text = read_file(file, max_scenario_bytes, what);
   refuse_toml_traps(text, file.string());
   try {
-    root = toml::parse(text, file.string());
+    return toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
     throw Error(std::string(e.description()), loc(file, e.source()));
   }
+}
+
+/// The table `key` of root, or nullptr if there is none.
+const toml::table* optional_section(const toml::table& root, std::string_view key, const fs::path& file) {
+  const toml::node* n = root.get(key);
+  if (!n) return nullptr;
+  if (const toml::table* t = n->as_table()) return t;
+  throw Error(fmt::format("{} must be a table", key), loc(file, n->source()));
+}
+
+/// The numeric keys of one section (param_keys.hpp) that t holds, onto p.
+void read_numeric_keys(const Table& t, std::string_view section, planner::PlanParams& p) {
+  for (const ParamKey& k : param_keys()) {
+    if (k.section != section || !t.raw().get(k.key)) continue;
+    double v = k.get(p);
+    t.read(k.key, v, [&k](double x) { return k.range_error(x).empty(); }, k.range_text());
+    k.set(p, v);
+  }
+}
+
+/// One parameter table: its numeric keys from param_keys(), and `extra`.
+Table param_table(const toml::table& t, std::string_view section, const fs::path& file,
+                  std::initializer_list<const char*> extra) {
+  Table table(t, fmt::format("{}.", section), file);
+  for (const ParamKey& k : param_keys())
+    if (k.section == section) table.allow(k.key);
+  table.allow(extra);
+  table.check_keys();
+  return table;
+}
+
+/// [planner]'s strategy or strategies.
+void read_strategies(const Table& t, const fs::path& file, std::vector<planner::Strategy>& out) {
+  if (t.raw().get("strategy") && t.raw().get("strategies"))
+    throw Error("give planner.strategy or planner.strategies, not both", t.where("strategies"));
+  if (auto st = t.string("strategy")) out = {planner::parse_strategy(*st, t.where("strategy"))};
+  const toml::node* arr = t.raw().get("strategies");
+  if (!arr) return;
+  const toml::array* a = arr->as_array();
+  if (!a || a->empty())
+    throw Error("planner.strategies must be a non-empty array of strategy names", t.where("strategies"));
+  out.clear();
+  for (const auto& el : *a) {
+    const auto name = el.value<std::string>();
+    if (!name) throw Error("planner.strategies must hold strings", loc(file, el.source()));
+    const auto st = planner::parse_strategy(*name, loc(file, el.source()));
+    if (std::find(out.begin(), out.end(), st) != out.end())
+      throw Error(fmt::format("strategy '{}' is listed twice", *name), loc(file, el.source()));
+    out.push_back(st);
+  }
+}
+
+/// The parameter tables [wheel], [process], [machine], [planner] and [servo]
+/// that root holds, each key overriding what s has (the defaults or a
+/// profile's). Checks the combination (d_c < R_T, the s-curve's jerks).
+void read_param_tables(const toml::table& root, const fs::path& file, Scenario& s) {
+  planner::PlanParams& p = s.params;
+  if (const toml::table* w = optional_section(root, "wheel", file))
+    read_numeric_keys(param_table(*w, "wheel", file, {}), "wheel", p);
+  std::optional<SourceLocation> depth_at;
+  if (const toml::table* pr = optional_section(root, "process", file)) {
+    const Table t = param_table(*pr, "process", file, {});
+    read_numeric_keys(t, "process", p);
+    if (t.raw().get("depth_mm")) depth_at = t.where("depth_mm");
+  }
+  if (const toml::table* m = optional_section(root, "machine", file)) {
+    const Table t = param_table(*m, "machine", file, {"feed_profile"});
+    read_numeric_keys(t, "machine", p);
+    if (auto f = t.string("feed_profile"))
+      p.machine.feed_profile = planner::parse_feed_profile(*f, t.where("feed_profile"));
+    if (p.machine.feed_profile == planner::FeedProfile::s_curve &&
+        !(p.machine.jerk_x_mm_per_s3 > 0 && p.machine.jerk_y_mm_per_s3 > 0))
+      throw Error("machine.feed_profile = \"s-curve\" needs machine.jerk_x_mm_per_s3 and jerk_y_mm_per_s3",
+                  t.where("feed_profile"));
+  }
+  if (const toml::table* pl = optional_section(root, "planner", file)) {
+    const Table t = param_table(*pl, "planner", file, {"strategy", "strategies", "accel_model"});
+    read_strategies(t, file, s.strategies);
+    if (auto m = t.string("accel_model")) p.planner.accel_model = planner::parse_accel_model(*m, t.where("accel_model"));
+    read_numeric_keys(t, "planner", p);
+  }
+  p.planner.strategy = s.strategies.front();
+  if (p.process.depth_mm >= p.wheel.radius_mm)
+    throw Error(fmt::format("process.depth_mm = {} must be smaller than wheel.radius_mm = {}", p.process.depth_mm,
+                            p.wheel.radius_mm),
+                depth_at.value_or(SourceLocation{file.string(), 1, 1}));
+  if (const toml::node* n = root.get("servo")) s.servo = read_servo(*n, p.machine.period_s, s.servo, file);
+}
+
+/// A profile file: a description and any of the parameter tables.
+void read_profile_tables(const toml::table& root, const fs::path& file, Scenario& s) {
+  Table top(root, "", file);
+  top.allow({"description", "wheel", "process", "machine", "planner", "servo"});
+  top.check_keys();
+  (void)top.string("description");
+  read_param_tables(root, file, s);
+}
+
+}  // namespace
+
+std::vector<fs::path> profile_folders() {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("GLASSGRIND_PROFILE_PATH"); env && *env) {
+    std::string_view rest(env);
+    while (!rest.empty()) {
+      const auto colon = rest.find(':');
+      if (colon != 0) dirs.emplace_back(std::string(rest.substr(0, colon)));
+      if (colon == std::string_view::npos) break;
+      rest.remove_prefix(colon + 1);
+    }
+  }
+  dirs.emplace_back(GLASSGRIND_PROFILE_DIR);
+  return dirs;
+}
+
+fs::path resolve_profile(std::string_view name, const fs::path& dir, const SourceLocation& where) {
+  if (name.empty() || name.find('\0') != std::string_view::npos)
+    throw Error("a profile needs a name (or a .toml file)", where);
+  const fs::path given{std::string(name)};
+  if (given.extension() == ".toml" || name.find('/') != std::string_view::npos) return dir / given;
+  std::string searched;
+  for (const fs::path& d : profile_folders()) {
+    const fs::path f = d / (std::string(name) + ".toml");
+    if (fs::is_regular_file(f)) return f;
+    searched += (searched.empty() ? "" : ", ") + d.string();
+  }
+  std::vector<std::string> names;
+  for (const fs::path& d : profile_folders()) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(d, ec))
+      if (e.path().extension() == ".toml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  throw Error(fmt::format("no profile '{}' in {} (profiles there: {}; or name a .toml file)", name, searched,
+                          names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))),
+              where);
+}
+
+namespace {
+
+/// The files the scenario's `profile` key names (a string or an array of strings), in order.
+std::vector<fs::path> profile_files(const Table& top, const fs::path& dir) {
+  const toml::node* n = top.raw().get("profile");
+  if (!n) return {};
+  std::vector<fs::path> out;
+  auto add = [&](const toml::node& el) {
+    const auto name = el.value<std::string>();
+    if (!name) throw Error("profile must be a profile name or a .toml file (or an array of them)", top.where("profile"));
+    out.push_back(resolve_profile(*name, dir, loc(top.file(), el.source())));
+  };
+  if (const toml::array* a = n->as_array()) {
+    if (a->empty()) throw Error("profile must not be an empty array", top.where("profile"));
+    for (const auto& el : *a) add(el);
+  } else {
+    add(*n);
+  }
+  return out;
+}
+
+}  // namespace
+
+Scenario scenario_for_part(const fs::path& part, const std::vector<std::string>& profiles) {
+  Scenario s;
+  s.file = part;
+  s.part_program = part;
+  s.name = part.stem().string();
+  s.strategies = {s.params.planner.strategy};
+  for (const std::string& name : profiles) {
+    const fs::path f = resolve_profile(name, fs::current_path(), {});
+    read_profile_tables(parse_toml_file(f, "the profile"), f, s);
+    s.profiles.push_back(f);
+  }
+  s.params.validate();
+  return s;
+}
+
+Scenario load_scenario(const fs::path& file) {
+  const toml::table root = parse_toml_file(file, "the file");
   Scenario s;
   s.file = file;
   const fs::path dir = file.parent_path();
   Table top(root, "", file);
-  top.allow({"name", "description", "part", "wheel", "process", "machine", "planner", "simulation",
-             "expect", "order"});
+  top.allow({"name", "description", "strict", "profile", "part", "wheel", "process", "machine", "planner",
+             "simulation", "servo", "expect", "order"});
   top.check_keys();
   if (auto name = top.string("name")) {
     if (name->empty() || name->find('\0') != std::string::npos || name->size() > max_scenario_name_bytes)
@@ -385,6 +640,7 @@ Scenario load_scenario(const fs::path& file) {
     s.name = default_scenario_name(file);
   }
   s.description = top.string("description").value_or("");
+  s.strict = top.boolean("strict").value_or(false);
 
   // [part]
   {
@@ -402,78 +658,16 @@ Scenario load_scenario(const fs::path& file) {
            fmt::format("must be a whole number from 0 to {:g} (or -1 for the outer contour)", max_dxf_contour_index));
     s.dxf_contour_index = static_cast<int>(idx);
   }
+  // the parameters: the defaults (the paper's section 4), then each profile
+  // in order, then the scenario's own tables, key by key
   planner::PlanParams& p = s.params;
-  {
-    Table t(require_section(root, "wheel", file), "wheel.", file);
-    t.allow({"radius_mm"});
-    t.check_keys();
-    t.positive("radius_mm", p.wheel.radius_mm, planner::max_param_length_mm);
+  s.strategies = {p.planner.strategy};
+  for (const fs::path& profile : profile_files(top, dir)) {
+    const toml::table proot = parse_toml_file(profile, "the profile");
+    read_profile_tables(proot, profile, s);
+    s.profiles.push_back(profile);
   }
-  {
-    Table t(require_section(root, "process", file), "process.", file);
-    t.allow({"depth_mm", "glass_thickness_mm"});
-    t.check_keys();
-    t.positive("depth_mm", p.process.depth_mm, planner::max_param_length_mm);
-    t.positive("glass_thickness_mm", p.process.glass_thickness_mm, planner::max_param_length_mm);
-    if (p.process.depth_mm >= p.wheel.radius_mm)
-      throw Error(fmt::format("process.depth_mm = {} must be smaller than wheel.radius_mm = {}",
-                              p.process.depth_mm, p.wheel.radius_mm),
-                  t.where("depth_mm"));
-  }
-  {
-    Table t(require_section(root, "machine", file), "machine.", file);
-    t.allow({"v_max_mm_per_min", "accel_x_mm_per_s2", "accel_y_mm_per_s2", "jerk_limit_mm_per_s3", "period_s"});
-    t.check_keys();
-    double vmax = geometry::mm_per_s_to_mm_per_min(p.machine.v_max_mm_per_s);
-    t.positive("v_max_mm_per_min", vmax, geometry::mm_per_s_to_mm_per_min(planner::max_param_speed_mm_per_s));
-    p.machine.v_max_mm_per_s = geometry::mm_per_min_to_mm_per_s(vmax);
-    t.positive("accel_x_mm_per_s2", p.machine.accel_x_mm_per_s2, planner::max_param_accel_mm_per_s2);
-    t.positive("accel_y_mm_per_s2", p.machine.accel_y_mm_per_s2, planner::max_param_accel_mm_per_s2);
-    t.read("jerk_limit_mm_per_s3", p.machine.jerk_limit_mm_per_s3,
-           [](double v) { return v >= 0 && v <= planner::max_param_jerk_mm_per_s3; },
-           fmt::format("must be >= 0 (0 = no limit) and at most {:g}", planner::max_param_jerk_mm_per_s3));
-    t.read("period_s", p.machine.period_s, [](double v) { return v > 0 && v <= 0.1; },
-           "must be > 0 and at most 0.1 s");
-  }
-  {
-    s.strategies = {p.planner.strategy};
-    if (const toml::node* n = root.get("planner")) {
-      const toml::table* tt = n->as_table();
-      if (!tt) throw Error("planner must be a table", loc(file, n->source()));
-      Table t(*tt, "planner.", file);
-      t.allow({"strategy", "strategies", "accel_model", "aux_line_mm", "lead_in_mm",
-               "tangent_tolerance_deg", "fallback_theta1_fraction"});
-      t.check_keys();
-      if (t.raw().get("strategy") && t.raw().get("strategies"))
-        throw Error("give planner.strategy or planner.strategies, not both", t.where("strategies"));
-      if (auto st = t.string("strategy")) s.strategies = {planner::parse_strategy(*st, t.where("strategy"))};
-      if (const toml::node* arr = t.raw().get("strategies")) {
-        const toml::array* a = arr->as_array();
-        if (!a || a->empty())
-          throw Error("planner.strategies must be a non-empty array of strategy names", t.where("strategies"));
-        s.strategies.clear();
-        for (const auto& el : *a) {
-          const auto name = el.value<std::string>();
-          if (!name) throw Error("planner.strategies must hold strings", loc(file, el.source()));
-          const auto st = planner::parse_strategy(*name, loc(file, el.source()));
-          if (std::find(s.strategies.begin(), s.strategies.end(), st) != s.strategies.end())
-            throw Error(fmt::format("strategy '{}' is listed twice", *name), loc(file, el.source()));
-          s.strategies.push_back(st);
-        }
-      }
-      if (auto m = t.string("accel_model")) p.planner.accel_model = planner::parse_accel_model(*m, t.where("accel_model"));
-      t.positive("aux_line_mm", p.planner.aux_line_mm, planner::max_param_length_mm);
-      t.read("lead_in_mm", p.planner.lead_in_mm, [](double v) { return v >= 0 && v <= planner::max_param_length_mm; },
-             fmt::format("must be >= 0 and at most {:g}", planner::max_param_length_mm));
-      double tangent_deg = geometry::rad_to_deg(p.planner.tangent_tolerance_rad);
-      t.read("tangent_tolerance_deg", tangent_deg, [](double v) { return v >= 0 && v < 5; },
-             "must lie in [0, 5) degrees");
-      p.planner.tangent_tolerance_rad = geometry::deg_to_rad(tangent_deg);
-      t.read("fallback_theta1_fraction", p.planner.fallback_theta1_fraction,
-             [](double v) { return v > 0 && v < 1; }, "must lie in (0, 1)");
-    }
-    p.planner.strategy = s.strategies.front();
-  }
+  read_param_tables(root, file, s);
   if (const toml::node* n = root.get("simulation")) {
     const toml::table* tt = n->as_table();
     if (!tt) throw Error("simulation must be a table", loc(file, n->source()));
@@ -539,34 +733,5 @@ Scenario load_scenario(const fs::path& file) {
   return s;
 }
 
-std::vector<fs::path> find_scenarios(const fs::path& path) {
-  // every filesystem call takes an error_code: a link loop, a dangling link or
-  // an unreadable folder is passed over, never thrown as a filesystem_error
-  std::error_code ec;
-  if (path.empty() || path.native().find('\0') != std::string::npos)
-    throw Error("a scenario file or folder needs a name (an empty one, or one with a NUL, was given)");
-  if (fs::is_regular_file(path, ec)) return {path};
-  if (!fs::is_directory(path, ec))
-    throw Error(fmt::format("no such scenario file or folder: {}", path.string()));
-  std::vector<fs::path> out;
-  auto add = [&](const fs::path& dir) {
-    std::error_code e;
-    const fs::path f = dir / "scenario.toml";
-    // anything there (a FIFO, a dangling link, an unreadable folder's entry)
-    // is listed: loading it says what is wrong
-    const fs::file_status st = fs::symlink_status(f, e);
-    if (fs::exists(st) || (e && e != std::errc::no_such_file_or_directory)) out.push_back(f);
-  };
-  add(path);
-  fs::directory_iterator it(path, ec), end;
-  for (; !ec && it != end; it.increment(ec)) {
-    std::error_code e;
-    if (it->is_directory(e)) add(it->path());
-  }
-  if (ec) throw Error(fmt::format("cannot list {}: {}", path.string(), ec.message()));
-  std::sort(out.begin(), out.end());
-  if (out.empty()) throw Error(fmt::format("no scenario.toml found in {}", path.string()));
-  return out;
-}
 
 }  // namespace glassgrind::app

@@ -149,6 +149,14 @@ std::vector<CornerRemoval> corner_removals(const planner::ToolPath& path, const 
   }
   return out;
 }
+/// The median of v (the upper one of an even count), 0 if v is empty.
+double median(std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
 }  // namespace
 
 removal::WorkpieceSpec workpiece_spec(const planner::ToolPath& path,
@@ -170,10 +178,18 @@ RunResult run(const planner::ToolPath& path, const RunOptions& options) {
   if (options.servo) {
     apply_servo(*options.servo, path, r.samples);
     const Samples& s = r.samples;
+    std::vector<double> edge_contour, edge_following;
     for (std::size_t k = 0; k < s.size(); ++k) {
-      r.max_following_error_mm = std::max(r.max_following_error_mm, std::hypot(s.follow_x_mm[k], s.follow_y_mm[k]));
+      const double following = std::hypot(s.follow_x_mm[k], s.follow_y_mm[k]);
+      r.max_following_error_mm = std::max(r.max_following_error_mm, following);
       r.max_contour_error_mm = std::max(r.max_contour_error_mm, std::abs(s.contour_error_mm[k]));
+      if (s.move[k] >= 0 && path.moves[static_cast<std::size_t>(s.move[k])].role == planner::MoveRole::edge) {
+        edge_contour.push_back(s.contour_error_mm[k]);
+        edge_following.push_back(following);
+      }
     }
+    r.median_contour_error_on_edges_mm = median(edge_contour);
+    r.median_following_error_on_edges_mm = median(edge_following);
   }
   if (!options.with_removal) return r;
 

@@ -85,6 +85,7 @@ struct RunOptions {
   double timeout_s = 60.0;           ///< longest a run may take before it counts as a hang
   long file_size_limit_bytes = -1;   ///< RLIMIT_FSIZE (SIGXFSZ ignored: writes fail with EFBIG)
   bool as_nobody = false;            ///< drop to uid/gid 65534 when run as root
+  fs::path stdin_file;               ///< its standard input (default: /dev/null)
   fs::path binary;                   ///< another copy of the binary (default: binary_path())
   /// Called with the child's pid once it runs (e.g. to send it a signal).
   std::function<void(pid_t)> while_running;
@@ -106,7 +107,7 @@ inline Outcome run_binary(const fs::path& cwd, const std::vector<std::string>& a
     if (::chdir(cwd.c_str()) != 0) ::_exit(126);
     const int out = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
     const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    const int in = ::open("/dev/null", O_RDONLY);
+    const int in = ::open(o.stdin_file.empty() ? "/dev/null" : o.stdin_file.c_str(), O_RDONLY);
     if (out < 0 || err < 0 || in < 0) ::_exit(126);
     ::dup2(in, 0);
     ::dup2(out, 1);

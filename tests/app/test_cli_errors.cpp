@@ -196,7 +196,7 @@ Case sim_case(std::string name, std::string toml, std::vector<std::string> err_h
   Case c;
   c.name = std::move(name);
   c.files = {{"scenario.toml", std::move(toml)}, {"part.ngc", std::move(part)}};
-  c.args = {"simulate", "scenario.toml", "-o", "out", "-q", "--no-pages"};
+  c.args = {"simulate", "scenario.toml", "-o", "out", "--no-pages"};  // not -q: the notes are checked
   c.exit_code = exit_code;
   c.err_has = std::move(err_has);
   c.outputs = {"out"};
@@ -364,13 +364,13 @@ TEST_CASE("an output naming the input is refused and the input left as it was", 
   keep_old.files.push_back({"out.ngc", "(the previous wheel path)\n"});
   Case decimals = plan_case("an invalid --decimals writes nothing", rectangle, {"decimals"}, 1, "part.ngc");
   decimals.args = {"plan", "part.ngc", "-o", "out.ngc", "--decimals", "12"};
-  Case bad_wheel = plan_case("a negative --wheel-radius-mm", rectangle, {"radius_mm = -5 is out of range"},
+  Case bad_wheel = plan_case("a negative --wheel-radius-mm", rectangle, {"--wheel-radius-mm = -5 is out of range"},
                              1, "part.ngc");
   bad_wheel.args = {"plan", "part.ngc", "-o", "out.ngc", "--wheel-radius-mm", "-5"};
-  Case no_scenario = sim_case("simulate a scenario file that is not there", scenario, {"scenario"});
+  Case no_scenario = sim_case("simulate a scenario file that is not there: bad input, exit 1", scenario,
+                              {"nothere.toml", "No such file"});
   no_scenario.args = {"simulate", "nothere.toml", "-o", "out", "-q"};
-  no_scenario.usage = true;  // CLI11's ValidationError (the file does not exist), exit 1 like every error
-  Case unknown_option = plan_case("an unknown option is a usage error that exits 1", rectangle, {"--bogus"}, 1,
+  Case unknown_option = plan_case("an unknown option is a usage error that exits 2", rectangle, {"--bogus"}, 2,
                                   "part.ngc");
   unknown_option.args = {"plan", "part.ngc", "-o", "out.ngc", "--bogus"};
   unknown_option.usage = true;
@@ -386,8 +386,8 @@ TEST_CASE("an output naming the input is refused and the input left as it was", 
 TEST_CASE("bad scenario files: each refused with its message at scenario.toml:line:column",
           "[app][cli][scenario]") {
   const std::vector<Case> cases = {
-      sim_case("a missing section", edited("[wheel]\nradius_mm = 75.0\n", ""),
-               {"scenario.toml:1:1: missing section [wheel]"}),
+      // only [part] is required: a missing [wheel] is the paper's section 4 wheel
+      sim_case("a missing parameter section takes the defaults", edited("[wheel]\nradius_mm = 75.0\n", ""), {}, 0),
       sim_case("an empty scenario file", "", {"scenario.toml:1:1: missing section [part]"}),
       sim_case("an unknown key", edited("radius_mm = 75.0", "radius = 75.0"),
                {"scenario.toml:5:1: unknown key 'wheel.radius' (expected one of: radius_mm)"}),
@@ -417,7 +417,7 @@ TEST_CASE("bad scenario files: each refused with its message at scenario.toml:li
       sim_case("an infinite feed", edited("v_max_mm_per_min = 3600.0", "v_max_mm_per_min = inf"),
                {"scenario.toml:10:20: machine.v_max_mm_per_min must be a finite number"}),
       sim_case("an interpolation period too long", edited("period_s = 0.001", "period_s = 0.5"),
-               {"scenario.toml:13:12: machine.period_s = 0.5 is out of range: must be > 0 and at most 0.1 s"}),
+               {"scenario.toml:13:12: machine.period_s = 0.5 is out of range: must be > 0 and at most 0.1"}),
       sim_case("a TOML syntax error", edited("radius_mm = 75.0", "radius_mm = = 75.0"),
                {"scenario.toml:5:"}),
       sim_case("an unknown strategy", scenario + "[planner]\nstrategy = \"four_arc\"\n",

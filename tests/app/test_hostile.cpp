@@ -194,7 +194,7 @@ TEST_CASE("check --reports keeps every report below its root, never over a scena
     scenario_dir(s, "suite/x", scenario_text("name = \"\""));
     const Run r = run(s, {"check", "suite", "--reports", "reports"});
     SHOW(r);
-    CHECK(r.r.exit_code == 1);
+    CHECK(r.r.exit_code == 3);  // check ran; a scenario failed
     CHECK_THAT(r.r.out, Contains("scenario.toml:1:8: name must be 1 to 200 bytes long"));
   }
   SECTION("a bare relative scenario file gets its folder's name, not the root") {
@@ -215,7 +215,7 @@ TEST_CASE("check --reports keeps every report below its root, never over a scena
     scenario_dir(s, "elsewhere/b");
     const Run r = run(s, {"check", "suite", "--reports", "elsewhere"});
     SHOW(r);
-    CHECK(r.r.exit_code == 1);
+    CHECK(r.r.exit_code == 3);  // check ran; a scenario failed
     CHECK_THAT(r.r.out, Contains("is not a glassgrind report folder"));
     CHECK(slurp(s.dir / "elsewhere/b/part.ngc") == rectangle);
   }
@@ -224,7 +224,7 @@ TEST_CASE("check --reports keeps every report below its root, never over a scena
     scenario_dir(s, "suite/b", scenario_text("name = \"same\""));
     const Run r = run(s, {"check", "suite", "--reports", "reports"});
     SHOW(r);
-    CHECK(r.r.exit_code == 1);
+    CHECK(r.r.exit_code == 3);  // check ran; a scenario failed
     CHECK_THAT(r.r.out, Contains("2 scenarios write their report to the folder 'same'"));
   }
 }
@@ -467,7 +467,7 @@ TEST_CASE("check survives any one scenario: a crash, a hang, a hostile file", "[
     const Run r = run(s, {"check", "suite", "--junit", "junit.xml"});
     SHOW(r);
     CHECK(r.r.signal == 0);
-    CHECK(r.r.exit_code == 1);
+    CHECK(r.r.exit_code == 3);  // check ran; a scenario failed
     CHECK_THAT(r.r.out, Contains("scenario.toml:1:") && Contains("a key of more than 32 dotted parts"));
     CHECK_THAT(r.r.out, Contains("check: 1 passed, 1 failed"));
     CHECK_THAT(slurp(s.dir / "junit.xml"), Contains("tests=\"2\" failures=\"1\""));
@@ -478,7 +478,7 @@ TEST_CASE("check survives any one scenario: a crash, a hang, a hostile file", "[
     s.write("suite/nested/scenario.toml", "a = " + std::string(10000, '[') + std::string(10000, ']') + "\n");
     const Run r = run(s, {"check", "suite"});
     SHOW(r);
-    CHECK(r.r.exit_code == 1);
+    CHECK(r.r.exit_code == 3);  // check ran; a scenario failed
     CHECK_THAT(r.r.out, Contains("nested more than 32 deep"));
   }
   SECTION("a scenario process that crashes fails that scenario only") {
@@ -506,7 +506,7 @@ TEST_CASE("check survives any one scenario: a crash, a hang, a hostile file", "[
     const Run r = run(s, {"check", "suite", "-j", "1", "--junit", "junit.xml"}, o);
     SHOW(r);
     CHECK(r.r.signal == 0);
-    CHECK(r.r.exit_code == 1);
+    CHECK(r.r.exit_code == 3);  // check ran; a scenario failed
     // signal 11, or 6 where AddressSanitizer turns the SEGV into an abort
     CHECK_THAT(r.r.out, Contains("the scenario's run failed (ended by signal"));
     CHECK_THAT(r.r.out, Contains("check: 1 passed, 1 failed"));
@@ -516,7 +516,7 @@ TEST_CASE("check survives any one scenario: a crash, a hang, a hostile file", "[
     scenario_dir(s, "suite/slow", scenario_text("name = \"slow\"", "reference"));
     const Run r = run(s, {"check", "suite", "--timeout", "3"});
     SHOW(r);
-    CHECK(r.r.exit_code == 1);
+    CHECK(r.r.exit_code == 3);  // check ran; a scenario failed
     CHECK_THAT(r.r.out, Contains("timed out after 3 s"));
     CHECK_THAT(r.r.out, Contains("check: 1 passed, 1 failed"));
   }

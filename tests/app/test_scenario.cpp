@@ -82,7 +82,7 @@ TEST_CASE("scenario errors name the key and its place", "[app][scenario]") {
   const std::vector<Case> cases = {
       {"unknown key", minimal + "[planner]\nstrategy = \"pivot\"\nfoo = 1\n", "scenario.toml:14:1: unknown key 'planner.foo'"},
       {"unknown section", minimal + "[wheels]\n", "unknown key 'wheels'"},
-      {"missing section", "[part]\nprogram = \"p.ngc\"\n", "missing section [wheel]"},
+      {"missing section", "[wheel]\nradius_mm = 75.0\n", "missing section [part]"},
       {"wrong type", R"([part]
 program = "p.ngc"
 [wheel]

@@ -4,10 +4,10 @@
 // its findings and seeds (tests/app/test_report_reader.cpp), so that both run
 // the same code. glassgrind::Error is the one accepted failure and is
 // swallowed; anything else escapes: another exception, or std::logic_error
-// when find_scenarios returned something it should not have.
+// when discover_scenarios returned something it should not have.
 //
 // The input is a small script that builds a tree, one command
-// a line, then find_scenarios is called on it:
+// a line, then discover_scenarios is called on it:
 //
 //   d PATH           folder (and its parents)
 //   f PATH [TEXT]    regular file holding TEXT
@@ -15,7 +15,7 @@
 //   p PATH           FIFO
 //   s PATH           Unix socket
 //   m PATH OCTAL     chmod (meaningless as root)
-//   c [PATH]         call find_scenarios(root/PATH) (up to 4 calls; a
+//   c [PATH]         call discover_scenarios(root/PATH) (up to 4 calls; a
 //                    trailing '/' is kept); without any c line, one call on
 //                    the root
 //
@@ -27,6 +27,7 @@
 // skipped.
 #include "scratch.hpp"
 
+#include <glassgrind/app/check.hpp>
 #include <glassgrind/app/scenario.hpp>
 #include <glassgrind/geometry/error.hpp>
 
@@ -160,7 +161,7 @@ inline void run_command(std::string_view line, const fs::path& root, std::vector
 }  // namespace detail
 
 /// Builds the tree of a discovery script under root (emptied first; see the
-/// format at the top) and returns the paths to call find_scenarios on.
+/// format at the top) and returns the paths to call discover_scenarios on.
 inline std::vector<std::filesystem::path> build_discovery_tree(std::string_view script,
                                                                const std::filesystem::path& root) {
   constexpr std::size_t max_commands = 64;
@@ -175,27 +176,26 @@ inline std::vector<std::filesystem::path> build_discovery_tree(std::string_view 
   return calls;
 }
 
-/// find_scenarios on every path of a discovery script. What it finds must be
-/// the path itself or a scenario.toml in it or one level below it.
+/// discover_scenarios (what `check` searches) on every path of a discovery
+/// script. What it finds must be the path itself or a scenario.toml, each
+/// once: links are followed, loops and duplicates are not listed twice.
 inline void feed_discovery(std::string_view script, const std::filesystem::path& root) {
   namespace fs = std::filesystem;
   for (const fs::path& p : build_discovery_tree(script, root)) {
     std::vector<fs::path> found;
     try {
-      found = app::find_scenarios(p);
+      found = app::discover_scenarios({p});
     } catch (const Error&) {
       continue;
     }
-    if (found.empty()) detail::inconsistent("find_scenarios found nothing without an Error");
-    if (!std::is_sorted(found.begin(), found.end())) detail::inconsistent("find_scenarios' result is not sorted");
-    const fs::path base = p.filename().empty() ? p.parent_path() : p;
-    for (const fs::path& f : found) {
-      if (f == p) continue;
-      const fs::path dir = f.parent_path();
-      const fs::path dir_base = dir.filename().empty() ? dir.parent_path() : dir;
-      if (f.filename() != "scenario.toml" || (dir_base != base && dir_base.parent_path() != base))
-        detail::inconsistent("find_scenarios returned " + f.string() + " for " + p.string());
-    }
+    if (found.empty()) detail::inconsistent("discover_scenarios found nothing without an Error");
+    std::vector<fs::path> sorted = found;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+      detail::inconsistent("discover_scenarios listed a file twice");
+    for (const fs::path& f : found)
+      if (f != p && f.filename() != "scenario.toml")
+        detail::inconsistent("discover_scenarios returned " + f.string() + " for " + p.string());
   }
   detail::clear_folder(root);  // no FIFO or mode 000 folder left behind
 }

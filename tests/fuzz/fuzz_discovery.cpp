@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// libFuzzer target: check's scenario discovery, app::find_scenarios. Each
+// libFuzzer target: check's scenario discovery, app::discover_scenarios. Each
 // input is a small script (see feed_discovery.hpp) that builds a tree of folders,
 // scenario.toml files, links (dangling, looping), FIFOs and sockets in one
-// scratch folder per process; find_scenarios is then called on it. It must
+// scratch folder per process; discover_scenarios is then called on it. It must
 // neither hang, crash nor throw anything but glassgrind::Error, and what it
 // returns must lie where it looked.
 #include "feed_discovery.hpp"

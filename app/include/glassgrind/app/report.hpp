@@ -46,6 +46,11 @@ struct ReportMeta {
 /// tables (write_report, with files_json), as it records what they hold.
 nlohmann::json report_json(const ReportMeta& meta, const std::vector<NamedRun>& runs);
 
+/// A planned path without simulation (`plan --json`): its parameters, its
+/// corners as report.json writes them (without kinematics and removal), the
+/// path length (mm), the number of moves and the planned cycle time (s).
+nlohmann::json plan_json(const planner::ToolPath& path);
+
 /// One run's part of report.json (runs.<strategy>).
 nlohmann::json run_json(const sim::RunResult& run);
 

@@ -20,20 +20,6 @@ struct Part {
   std::vector<std::string> notes;
 };
 
-/// How a part program is read.
-enum class PartFormat {
-  by_extension,  ///< .ngc .nc .cnc .iso .tap .gcode (any letter case) are G-code, .dxf is DXF
-  gcode,         ///< RS274/NGC, whatever the name
-  dxf,           ///< DXF, whatever the name
-};
-/// "auto", "gcode" or "dxf" (the --format values).
-std::string_view to_string(PartFormat f);
-/// Parses a --format value; throws Error listing the three otherwise.
-PartFormat parse_part_format(std::string_view text);
-
-/// The G-code extensions PartFormat::by_extension knows, lower case.
-inline constexpr std::string_view gcode_extensions[] = {".ngc", ".nc", ".cnc", ".iso", ".tap", ".gcode"};
-
 /// Reads a G-code or DXF contour. Throws Error with file:line:column on bad
 /// input, or (by_extension) naming the extension it does not know.
 Part read_part(const std::filesystem::path& file, const std::string& dxf_layer = {},

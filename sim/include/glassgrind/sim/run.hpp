@@ -59,6 +59,11 @@ struct RunResult {
   /// With a servo (0 without): the largest |contour error| and the largest
   /// |following error| (the vector's length) over the run, mm.
   double max_contour_error_mm = 0.0, max_following_error_mm = 0.0;
+  /// With a servo (0 without): the medians of the signed contour error and of
+  /// |following error| over the samples on the part's edges (moves of role
+  /// edge), mm: the steady state the closed forms give (a circle's radius
+  /// loss, v/K_v on a line), free of the transients at the corners.
+  double median_contour_error_on_edges_mm = 0.0, median_following_error_on_edges_mm = 0.0;
 };
 
 /// Plans nothing: interpolates path, checks the kinematics (of the command),
