@@ -384,6 +384,45 @@ increasing = ["pivot", "extend", "four-arc"]
     t += f'"runs.four-arc.summary.path_length_mm" = {{ value = {path_length_four_arc_rectangle(w, h, c45)!r}, abs = 1e-6 }}\n'
     write("rectangle-dxf", t, {"rectangle.dxf": dxf_lines([(0, 0), (w, 0), (w, h), (0, h)])})
 
+    servo_scenarios()
+
+
+def servo_table(kv, vff=0.0):
+    return f"\n[simulation]\nremoval = false\n\n[servo]\nkv_per_s = {kv}\nvelocity_feedforward = {vff}\n"
+
+
+def servo_scenarios():
+    """The servo's closed forms (issue 16): a first-order axis of gain K_v
+    follows a circle of radius rho at speed v with the gain 1/sqrt(1 +
+    (omega/K_v)^2), omega = v/rho, so the wheel centre runs on a circle smaller
+    by rho (1 - 1/sqrt(1 + (omega/K_v)^2)) (ISO 230-4 circular test); with full
+    velocity feedforward the loss vanishes. On a line at v it lags v/K_v along
+    the line and stays on it (contour error 0). The medians over the edge
+    samples are the steady state, free of the corner and lead-in transients."""
+    kv, v = 30.0, VMAX
+    rho = 300.0 + RT  # the 600 mm disc's wheel-centre circle
+    loss = rho * (1 - 1 / math.sqrt(1 + (v / rho / kv) ** 2))
+    t = header("servo-circle", f"the 600 mm disc on first-order axes, K_v = {kv:g} 1/s: the circle shrinks",
+               "../circle/circle.ngc", extra=servo_table(kv))
+    t += f"# rho (1 - 1/sqrt(1 + (v/(rho K_v))^2)) with rho = {rho:g} mm, v = {v:g} mm/s\n"
+    t += f'"runs.four-arc.summary.median_contour_error_on_edges_mm" = {{ value = {loss!r}, rel = 0.01 }}\n'
+    t += f'"runs.four-arc.summary.median_following_error_on_edges_mm" = {{ value = {v / kv / math.sqrt(1 + (v / rho / kv) ** 2)!r}, rel = 0.01 }}\n'
+    write("servo-circle", t, {})
+
+    t = header("servo-circle-feedforward", "the disc with full velocity feedforward: no radius loss",
+               "../circle/circle.ngc", extra=servo_table(kv, 1.0))
+    t += f"# k_fv = 1 cancels the lag: what is left is the command's chord error, (v T_s)^2 / (8 rho) = {(v * 1e-3) ** 2 / (8 * rho):.2e} mm\n"
+    t += '"runs.four-arc.summary.median_contour_error_on_edges_mm" = { value = 0.0, abs = 1e-4 }\n'
+    t += '"runs.four-arc.summary.median_following_error_on_edges_mm" = { max = 1e-4 }\n'
+    write("servo-circle-feedforward", t, {})
+
+    t = header("servo-line", f"the 1000 x 600 rectangle on first-order axes, K_v = {kv:g} 1/s: the lag on the edges",
+               "../rectangle/rectangle.ngc", extra=servo_table(kv))
+    t += f"# v / K_v along the line, and on the line\n"
+    t += f'"runs.four-arc.summary.median_following_error_on_edges_mm" = {{ value = {v / kv!r}, rel = 0.01 }}\n'
+    t += '"runs.four-arc.summary.median_contour_error_on_edges_mm" = { value = 0.0, abs = 1e-4 }\n'
+    write("servo-line", t, {})
+
 
 def path_length_four_arc_rectangle(w, h, c):
     """Edges offset by R_T, plus at each corner 2 R theta1 + 2 r theta2, plus lead-in and -out."""
