@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace glassgrind::sim {
@@ -172,7 +173,14 @@ struct Writer {
       accelerating = e.t_a > 0.0;
     }
     sl = at_end ? e.length : std::clamp(sl, 0.0, e.length);
+    store(k, t_abs, e, move_index, sl, v, acc, std::nullopt, accelerating);
+  }
 
+  /// Sample k at path position sl of move e, with speed v, tangential
+  /// acceleration acc and the speed law's own jerk (none for a trapezoid:
+  /// its jerk along the path is only the curvature's −ṡ³κ²).
+  void store(std::size_t k, double t_abs, const MoveEval& e, std::int32_t move_index, double sl, double v,
+             double acc, std::optional<double> law_jerk, bool accelerating) const {
     // Geometry: the same formulas as Segment::point_at / tangent_at.
     double px, py, tx, ty;
     if (e.arc) {
@@ -192,9 +200,11 @@ struct Writer {
     }
     const double nx = -ty, ny = tx;  // left normal
     const double kap = e.kappa;
-    const double an = v * v * kap;                // ṡ²κ along N
-    const double jt = -v * v * v * kap * kap;     // −ṡ³κ² along T
-    const double jn = 3.0 * v * acc * kap;        // 3ṡs̈κ along N
+    const double an = v * v * kap;  // ṡ²κ along N
+    // (s⃛ − ṡ³κ²) along T; written as the trapezoid always wrote it, so its
+    // samples keep every bit (the sign of a zero included)
+    const double jt = law_jerk ? *law_jerk - v * v * v * kap * kap : -v * v * v * kap * kap;
+    const double jn = 3.0 * v * acc * kap;  // 3ṡs̈κ along N
 
     t[k] = t_abs;
     s[k] = e.s0 + sl;
@@ -240,42 +250,7 @@ struct Writer {
     }
     const bool accelerating = in < s_curve_ramp_up_pieces;
     sl = at_end ? e.length : std::clamp(sl, 0.0, e.length);
-
-    double px, py, tx, ty;
-    const double f = e.length > 0.0 ? sl / e.length : 0.0;
-    if (e.arc) {
-      const double ang = e.angle0 + f * e.sweep;
-      const double c = std::cos(ang), sn = std::sin(ang);
-      px = e.center.x() + e.radius * c;
-      py = e.center.y() + e.radius * sn;
-      tx = e.ccw ? -sn : sn;
-      ty = e.ccw ? c : -c;
-    } else {
-      px = e.start.x() + f * e.delta.x();
-      py = e.start.y() + f * e.delta.y();
-      tx = e.dir.x();
-      ty = e.dir.y();
-    }
-    const double nx = -ty, ny = tx;  // left normal
-    const double kap = e.kappa;
-    const double an = v * v * kap;                      // ṡ²κ along N
-    const double jt = jt_law - v * v * v * kap * kap;   // (s⃛ − ṡ³κ²) along T
-    const double jn = 3.0 * v * acc * kap;              // 3ṡs̈κ along N
-
-    t[k] = t_abs;
-    s[k] = e.s0 + sl;
-    x[k] = px;
-    y[k] = py;
-    speed[k] = v;
-    vx[k] = v * tx;
-    vy[k] = v * ty;
-    ax[k] = acc * tx + an * nx;
-    ay[k] = acc * ty + an * ny;
-    jx[k] = jt * tx + jn * nx;
-    jy[k] = jt * ty + jn * ny;
-    move[k] = move_index;
-    corner[k] = e.corner;
-    phase[k] = e.edge_like ? (accelerating ? Phase::leave : Phase::approach) : e.fixed_phase;
+    store(k, t_abs, e, move_index, sl, v, acc, jt_law, accelerating);
   }
 };
 
