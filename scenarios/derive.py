@@ -423,6 +423,37 @@ def servo_scenarios():
     t += '"runs.four-arc.summary.median_contour_error_on_edges_mm" = { value = 0.0, abs = 1e-4 }\n'
     write("servo-line", t, {})
 
+    # the curtain wall (its part: ../curtain-wall/panel.ngc) under the servo,
+    # without removal: the tips' overcut is geometry of the actual path. The
+    # pivot runs R_T about each tip at v_max, so it cuts in by the circle's
+    # loss on R_T at every tip; the four arcs touch the tip at A and E, where
+    # the line meets arc R at up to v_max, so they cut in by more than half
+    # and at most the loss on R (R = 76.616 and 77.839 mm, docs/paper.md);
+    # extend runs straight lines to P and stops there: nothing.
+    def circle_loss(rho, gain):
+        return rho * (1 - 1 / math.sqrt(1 + (v / rho / gain) ** 2))
+
+    order = ('\n# which strategies keep the tips: extend (none cut), then the four arcs, then the pivot\n'
+             '[[order]]\nmetric = "summary.max_tip_overcut_mm"\nincreasing = ["extend", "four-arc", "pivot"]\n')
+    for gain in (30.0, 60.0):
+        name = f"curtain-wall-servo-kv{int(gain)}"
+        t = header(name, f"the curtain wall on first-order axes, K_v = {gain:g} 1/s, no feedforward: tip overcut",
+                   "../curtain-wall/panel.ngc", ("four-arc", "pivot", "extend"), extra=servo_table(gain))
+        t += f'"runs.pivot.summary.max_tip_overcut_mm" = {{ value = {circle_loss(RT, gain)!r}, rel = 0.01 }}\n'
+        lo, hi = 0.5 * circle_loss(77.839, gain), circle_loss(76.616, gain)
+        t += f"# four-arc: between {lo:.6g} and {hi:.6g} mm (half the loss on R = 77.839, the loss on R = 76.616)\n"
+        t += f'"runs.four-arc.summary.max_tip_overcut_mm" = {{ value = {(lo + hi) / 2!r}, abs = {(hi - lo) / 2!r} }}\n'
+        t += '"runs.extend.summary.max_tip_overcut_mm" = { max = 1e-6 }\n'
+        t += f'"runs.pivot.summary.median_following_error_on_edges_mm" = {{ value = {v / gain!r}, rel = 0.01 }}\n'
+        write(name, t + order, {})
+
+    t = header("curtain-wall-servo-feedforward", "the curtain wall, K_v = 30 1/s with full velocity feedforward",
+               "../curtain-wall/panel.ngc", ("four-arc", "pivot", "extend"), extra=servo_table(kv, 1.0))
+    t += "# k_fv = 1 cancels the lag: what is left is below the chords' sagitta (v T_s)^2 / (8 R_T)\n"
+    for strat in ("four-arc", "pivot", "extend"):
+        t += f'"runs.{strat}.summary.max_tip_overcut_mm" = {{ max = {(v * 1e-3) ** 2 / (8 * RT)!r} }}\n'
+    write("curtain-wall-servo-feedforward", t, {})
+
 
 def path_length_four_arc_rectangle(w, h, c):
     """Edges offset by R_T, plus at each corner 2 R theta1 + 2 r theta2, plus lead-in and -out."""

@@ -553,6 +553,9 @@ json run_json(const sim::RunResult& r) {
   if (servo) {
     out["summary"]["max_contour_error_mm"] = r.max_contour_error_mm;
     out["summary"]["max_following_error_mm"] = r.max_following_error_mm;
+    double max_tip_overcut = 0.0;
+    for (const auto& c : r.corner_removal) max_tip_overcut = std::max(max_tip_overcut, c.overcut_mm);
+    out["summary"]["max_tip_overcut_mm"] = max_tip_overcut;
     out["summary"]["median_contour_error_on_edges_mm"] = r.median_contour_error_on_edges_mm;
     out["summary"]["median_following_error_on_edges_mm"] = r.median_following_error_on_edges_mm;
   }

@@ -372,6 +372,11 @@ void read_servo_axis(const Table& t, sim::ServoAxis& a) {
   const auto unit = [](double v) { return v >= 0 && v <= 1; };
   t.read("velocity_feedforward", a.velocity_feedforward, unit, "must lie in [0, 1]");
   t.read("acceleration_feedforward", a.acceleration_feedforward, unit, "must lie in [0, 1]");
+  const auto limit = [](double max) { return [max](double v) { return v >= 0 && v <= max; }; };
+  t.read("velocity_limit_mm_per_s", a.velocity_limit_mm_per_s, limit(planner::max_param_speed_mm_per_s),
+         fmt::format("must be >= 0 (0 = none) and at most {:g}", planner::max_param_speed_mm_per_s));
+  t.read("acceleration_limit_mm_per_s2", a.acceleration_limit_mm_per_s2, limit(planner::max_param_accel_mm_per_s2),
+         fmt::format("must be >= 0 (0 = none) and at most {:g}", planner::max_param_accel_mm_per_s2));
   if (t.raw().get("bandwidth_hz") && !a.velocity_loop) a.velocity_loop = sim::VelocityLoop{};
   if (t.raw().get("damping") && !a.velocity_loop)
     throw Error(fmt::format("{} needs a velocity loop: give {}bandwidth_hz too", t.name("damping"),
@@ -394,7 +399,7 @@ sim::Servo read_servo(const toml::node& n, double interpolation_period_s, const 
   if (!tt) throw Error("servo must be a table", loc(file, n.source()));
   Table t(*tt, "servo.", file);
   t.allow({"kv_per_s", "velocity_feedforward", "acceleration_feedforward", "bandwidth_hz", "damping", "period_s",
-           "x", "y"});
+           "velocity_limit_mm_per_s", "acceleration_limit_mm_per_s2", "x", "y"});
   t.check_keys();
   sim::Servo servo = base.value_or(sim::Servo{});
   if (!base) servo.period_s = interpolation_period_s;
@@ -410,7 +415,8 @@ sim::Servo read_servo(const toml::node& n, double interpolation_period_s, const 
     const toml::table* at = t.table(names[i]);
     if (!at) continue;
     axes[i].emplace(*at, fmt::format("servo.{}.", names[i]), file);
-    axes[i]->allow({"kv_per_s", "velocity_feedforward", "acceleration_feedforward", "bandwidth_hz", "damping"});
+    axes[i]->allow({"kv_per_s", "velocity_feedforward", "acceleration_feedforward", "bandwidth_hz", "damping",
+                    "velocity_limit_mm_per_s", "acceleration_limit_mm_per_s2"});
     axes[i]->check_keys();
     read_servo_axis(*axes[i], *targets[i]);
   }

@@ -191,7 +191,13 @@ RunResult run(const planner::ToolPath& path, const RunOptions& options) {
     r.median_contour_error_on_edges_mm = median(edge_contour);
     r.median_following_error_on_edges_mm = median(edge_following);
   }
-  if (!options.with_removal) return r;
+  if (!options.with_removal) {
+    // the tips' clearances and the servo's overcut are geometry: a run
+    // without removal still has them (its depths and areas stay 0)
+    if (r.samples.has_servo())
+      r.corner_removal = corner_removals(path, r.samples, std::vector<removal::CycleMetrics>(r.samples.size()));
+    return r;
+  }
 
   const auto engine = removal::make_engine(options.engine, workpiece_spec(path, options.blank));
 

@@ -187,7 +187,7 @@ TEST_CASE("the cost cache merges runs, survives concurrent shards and replaces o
   CHECK(slurp(mine) == "{\"mine\": true}\n");
 }
 
-TEST_CASE("--resume reads the latest record of each scenario and passes over cut-short lines",
+TEST_CASE("resuming reads the latest record of each scenario and passes over cut-short lines",
           "[app][check][resume]") {
   Scratch s("check");
   const fs::path f = s.write(
@@ -331,7 +331,7 @@ TEST_CASE("a scenario over --timeout fails with the limit in the table, the JUni
   CHECK(slow["seconds"].get<double>() >= 1.5);
 }
 
-TEST_CASE("--resume skips what passed in the recorded run and runs the rest again", "[app][check][resume][cli]") {
+TEST_CASE("a resumed check skips what passed in the recorded run and runs the rest again", "[app][check][resume][cli]") {
   Scratch s("check");
   scenario_dir(s, "suite/good", scenario_text("good", passes));
   scenario_dir(s, "suite/bad", scenario_text("bad", misses));
@@ -359,7 +359,7 @@ TEST_CASE("--resume skips what passed in the recorded run and runs the rest agai
   CHECK_THAT(bare.err, Contains("--resume needs --json FILE"));
 }
 
-TEST_CASE("--json replaces only its own earlier file, never a user's file or an input", "[app][check][outputs][cli]") {
+TEST_CASE("the JSON results file replaces only its own earlier file, never a user's file or an input", "[app][check][outputs][cli]") {
   Scratch s("check");
   scenario_dir(s, "suite/good", scenario_text("good", passes));
   REQUIRE(run(s, {"check", "suite", "--json", "r.jsonl"}).exit_code == 0);

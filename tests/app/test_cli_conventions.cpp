@@ -80,7 +80,7 @@ TEST_CASE("plan - reads the part program from standard input, -o - writes the pr
   CHECK_THAT(bad.err, Contains("<stdin>:3:1:"));  // the location names standard input
 }
 
-TEST_CASE("--format reads a part program whatever its extension", "[app][cli][conventions]") {
+TEST_CASE("the format option reads a part program whatever its extension", "[app][cli][conventions]") {
   Run run;
   std::ofstream(run.work / "part.txt", std::ios::binary) << rectangle;
   const Outcome refused = run({"plan", "part.txt"});
@@ -139,7 +139,7 @@ TEST_CASE("exit codes: 0 ok, 1 bad input, 2 usage, 3 not met under --strict or s
   CHECK_THAT(clean.out, Contains("0 limit excursions") && Contains("expectations: 1 of 1 met"));
 }
 
-TEST_CASE("--json prints the plan and the corner as JSON with the report's names", "[app][cli][conventions]") {
+TEST_CASE("plan and corner print JSON with the report's names when asked", "[app][cli][conventions]") {
   Run run;
   const Outcome plan = run({"plan", "part.ngc", "--json", "-q"});
   REQUIRE(plan.exit_code == 0);
@@ -165,7 +165,7 @@ TEST_CASE("corner refuses a strategy it does not compute instead of ignoring it"
   CHECK(run({"corner", "--phi", "30", "--strategy", "four-arc"}).exit_code == 0);
 }
 
-TEST_CASE("--quiet prints only the result, --verbose adds the timings; not both", "[app][cli][conventions]") {
+TEST_CASE("quiet prints only the result and verbose adds the timings, but not both at once", "[app][cli][conventions]") {
   Run run;
   const Outcome normal = run({"plan", "part.ngc"});
   CHECK_THAT(normal.err, Contains("note: "));
@@ -181,7 +181,7 @@ TEST_CASE("--quiet prints only the result, --verbose adds the timings; not both"
   }
 }
 
-TEST_CASE("--version names the project version and the git commit", "[app][cli][conventions]") {
+TEST_CASE("the version flag names the project version and the git commit", "[app][cli][conventions]") {
   Run run;
   const Outcome v = run({"--version"});
   CHECK(v.exit_code == 0);

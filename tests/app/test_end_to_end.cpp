@@ -275,7 +275,7 @@ TEST_CASE("sample selections every=N and none: what the folder holds and what re
 }
 
 #ifdef GLASSGRIND_BINARY
-TEST_CASE("glassgrind simulate and check take --samples; a bad one is refused with the forms", "[app][e2e][cli]") {
+TEST_CASE("glassgrind simulate and check take --samples, a bad one is refused with the forms", "[app][e2e][cli]") {
   TempDir t;
   const fs::path scenario = small_scenario(t.dir);
   std::string err;

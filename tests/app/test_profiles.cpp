@@ -103,3 +103,25 @@ TEST_CASE("simulate runs a part program on machine and wheel profiles without a 
   CHECK(with_scenario.exit_code == 1);
   CHECK_THAT(with_scenario.err, Contains("a scenario names its profiles itself"));
 }
+
+TEST_CASE("the servo's saturation limits are scenario keys, per axis too, refused out of range", "[app][profiles][servo]") {
+  Scratch s("profiles");
+  write(s, "part.ngc", rectangle);
+  const app::Scenario sc = app::load_scenario(write(s, "s.toml", R"([part]
+program = "part.ngc"
+[servo]
+kv_per_s = 30.0
+velocity_limit_mm_per_s = 80.0
+acceleration_limit_mm_per_s2 = 500.0
+[servo.y]
+acceleration_limit_mm_per_s2 = 200.0
+)"));
+  REQUIRE(sc.servo.has_value());
+  CHECK(sc.servo->x.velocity_limit_mm_per_s == 80.0);
+  CHECK(sc.servo->y.velocity_limit_mm_per_s == 80.0);
+  CHECK(sc.servo->x.acceleration_limit_mm_per_s2 == 500.0);
+  CHECK(sc.servo->y.acceleration_limit_mm_per_s2 == 200.0);
+  CHECK_THROWS_WITH(app::load_scenario(write(s, "b.toml", "[part]\nprogram = \"part.ngc\"\n[servo]\n"
+                                                          "velocity_limit_mm_per_s = -1.0\n")),
+                    Contains("b.toml:4:27: servo.velocity_limit_mm_per_s = -1 is out of range"));
+}

@@ -113,7 +113,7 @@ TEST_CASE("Z plunges and retracts off the contour are ignored with one note",
   CHECK(mid.contour.segments.size() == 4);
 }
 
-TEST_CASE("a Z that stays constant on the contour's feed moves is ignored; any change refused",
+TEST_CASE("a Z that stays constant on the contour's feed moves is ignored, any change refused",
           "[planner][gcode][dialect][axes]") {
   SECTION("the plunge depth repeated on every move") {
     const auto prog = read_gcode("G0 X0 Y0 Z5\nG1 Z-2 F300\nG1 X100 Z-2\nG1 Y50 Z-2.00005\n"
@@ -206,7 +206,7 @@ TEST_CASE("cutter-compensated programs (G41/G42 with D, G41.1/G42.1) are refused
   check_rectangle(read_gcode("G40\nG0 X0 Y0\n" + rectangle_moves, "comp.ngc"));
 }
 
-TEST_CASE("a tool change before the contour or after it closes is noted; inside it, refused",
+TEST_CASE("a tool change before the contour or after it closes is noted, inside it, refused",
           "[planner][gcode][dialect]") {
   const auto prog = read_gcode("T1 M6\nM3 S3000\nG0 G43 H1 Z50\nG0 X0 Y0\n" + rectangle_moves +
                                    "T2 M06\nM5\nM30\n",
@@ -223,7 +223,7 @@ TEST_CASE("a tool change before the contour or after it closes is noted; inside 
                     Catch::StartsWith("t.ngc:1:10: H word without G43"));
 }
 
-TEST_CASE("G28/G30 homing Z is ignored; homing X/Y retracts after the contour, needs a G0 before it",
+TEST_CASE("G28/G30 homing Z is ignored, homing X/Y retracts after the contour, needs a G0 before it",
           "[planner][gcode][dialect]") {
   const auto prog = read_gcode("G91 G28 Z0\nG90 G0 X0 Y0\n" + rectangle_moves + "G28 X0 Y0\nM30\n",
                                "h.ngc");
@@ -255,7 +255,7 @@ TEST_CASE("parameters are set at the end of their line, as LinuxCNC does", "[pla
                              "(first at line 2)"));
 }
 
-TEST_CASE("numbered parameters read 0 until set; named ones must be set first",
+TEST_CASE("numbered parameters read 0 until set, named ones must be set first",
           "[planner][gcode][dialect][expr]") {
   CHECK(value_of("[#77 + 3]") == Approx(3.0));
   CHECK(value_of("#5000", "#5000=4\n") == Approx(4.0));

@@ -56,13 +56,33 @@ struct Rs274Run {
   std::string output;  ///< stdout and stderr
 };
 
-/// `rs274 -g file` under coreutils' timeout; paths with a quote are refused.
+/// A HOME of this process's own for rs274: it keeps its tool table in
+/// $HOME/.tool.mmap, created with O_TRUNC and mapped shared, so two rs274 run
+/// at once with one HOME truncate each other's map and die of SIGBUS (seen
+/// under `ctest -j`). Removed when the test program ends.
+struct PrivateHome {
+  fs::path dir;
+  PrivateHome() {
+    std::string tmpl = (fs::temp_directory_path() / "glassgrind-rs274-XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) != nullptr) dir = tmpl;
+  }
+  ~PrivateHome() {
+    std::error_code ec;
+    if (!dir.empty()) fs::remove_all(dir, ec);
+  }
+};
+
+/// `rs274 -g file` under coreutils' timeout, with a private HOME; paths with
+/// a quote are refused.
 Rs274Run run_rs274(const std::string& rs274, const fs::path& file) {
+  static const PrivateHome home;
   const std::string f = file.string();
+  REQUIRE(!home.dir.empty());
   REQUIRE(f.find('\'') == std::string::npos);
   REQUIRE(rs274.find('\'') == std::string::npos);
-  const std::string cmd =
-      fmt::format("timeout -s KILL {} '{}' -g '{}' 2>&1 </dev/null", rs274_timeout_s, rs274, f);
+  REQUIRE(home.dir.string().find('\'') == std::string::npos);
+  const std::string cmd = fmt::format("HOME='{}' timeout -s KILL {} '{}' -g '{}' 2>&1 </dev/null",
+                                      home.dir.string(), rs274_timeout_s, rs274, f);
   Rs274Run run;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);

@@ -148,7 +148,7 @@ TEST_CASE("CRLF line endings and a missing final newline are accepted", "[planne
   CHECK(prog.contour.is_ccw());
 }
 
-TEST_CASE("incremental G91 positions add up; small drift closes, large drift is a gap", "[planner][gcode]") {
+TEST_CASE("incremental G91 positions add up, small drift closes, large drift is a gap", "[planner][gcode]") {
   SECTION("exact") {
     const auto prog = read_gcode("G91\nG1 X10\nY10\nX-10\nY-10\n", "inc.ngc");
     CHECK(prog.contour.signed_area_mm2() == Approx(100.0));

@@ -145,7 +145,7 @@ TEST_CASE("the S-curve's state is continuous and its derivatives match", "[plann
   }
 }
 
-TEST_CASE("an unreachable S-curve exit is an error; rounding is absorbed", "[planner][s_curve]") {
+TEST_CASE("an unreachable S-curve exit is an error, rounding is absorbed", "[planner][s_curve]") {
   const double a = 50.0, j = 1000.0;
   REQUIRE_THROWS_WITH(SpeedProfile::make_s_curve(1.0, 60.0, 60.0, 0.0, a, j),
                       Contains("not reachable"));
