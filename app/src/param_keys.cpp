@@ -119,12 +119,6 @@ void ParamOverrides::apply(planner::PlanParams& p) const {
 
 bool ParamOverrides::given(std::size_t i) const { return i < options.size() && options[i]->count() > 0; }
 
-bool ParamOverrides::any() const {
-  for (std::size_t i = 0; i < options.size(); ++i)
-    if (given(i)) return true;
-  return false;
-}
-
 void add_param_options(CLI::App& cmd, ParamOverrides& overrides) {
   const planner::PlanParams defaults;
   overrides.values.assign(keys.size(), 0.0);

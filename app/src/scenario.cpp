@@ -69,10 +69,6 @@ class Table {
       out = *v;
     }
   }
-  /// A number > 0 and at most max.
-  void positive(std::string_view key, double& out, double max) const {
-    read(key, out, [max](double v) { return v > 0.0 && v <= max; }, fmt::format("must be > 0 and at most {:g}", max));
-  }
 
   /// A string naming a file beside the scenario: not empty, no NUL.
   std::optional<std::string> file_name(std::string_view key) const {

@@ -38,6 +38,8 @@
 //   z³ + 2w·z − L·sqrt(j) = 0   (Cardano, one real root, polished by Newton).
 #include <glassgrind/planner/toolpath.hpp>
 
+#include "speed_checks.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -46,11 +48,9 @@
 namespace glassgrind::planner {
 namespace {
 
-/// Relative slack on speeds and on the reachability test D(v_entry, v_exit) ≤ L
-/// (as the trapezoid's): the look-ahead's pairs are reachable up to rounding.
-constexpr double s_curve_relative_tolerance = 1e-9;
-/// Absolute floor of that slack (mm for lengths, mm/s for speeds).
-constexpr double s_curve_absolute_tolerance = 1e-12;
+// the slack on the reachability test D(v_entry, v_exit) ≤ L is the trapezoid's
+using detail::speed_profile_absolute_tolerance;
+using detail::speed_profile_relative_tolerance;
 /// Bisection steps for the peak speed: 2^-200 of the bracket is below any
 /// double's spacing, so the loop ends when the bracket stops shrinking.
 constexpr int peak_speed_bisection_steps = 200;
@@ -59,8 +59,6 @@ constexpr int cubic_newton_steps = 3;
 /// Downward ulp steps that make the look-ahead's speed fit L exactly; the
 /// polished root is within a few ulps, so this is never reached.
 constexpr int fit_nudge_steps = 64;
-
-bool finite_nonnegative(double x) { return std::isfinite(x) && x >= 0.0; }
 
 /// Peak acceleration of a ramp of Δv: the limit, or sqrt(j·Δv) if not reached.
 double ramp_peak_accel(double dv, double accel, double jerk) {
@@ -137,24 +135,13 @@ double s_curve_reachable_speed(double w, double length_mm, double accel, double 
 
 SpeedProfile SpeedProfile::make_s_curve(double length_mm, double v_entry, double v_limit,
                                         double v_exit, double accel, double jerk) {
-  if (!finite_nonnegative(length_mm))
-    throw Error(fmt::format("speed profile: move length {} mm must be finite and >= 0", length_mm));
-  if (!finite_nonnegative(v_entry) || !finite_nonnegative(v_exit) || !finite_nonnegative(v_limit))
-    throw Error(fmt::format(
-        "speed profile: speeds must be finite and >= 0 (entry {}, limit {}, exit {} mm/s)",
-        v_entry, v_limit, v_exit));
+  detail::check_move_inputs(length_mm, v_entry, v_limit, v_exit);
   if (!(accel > 0.0) || !std::isfinite(accel) || !(jerk > 0.0) || !std::isfinite(jerk))
     throw Error(fmt::format(
         "speed profile: the S-curve needs a finite acceleration and jerk > 0 (got {} mm/s², {} "
         "mm/s³)",
         accel, jerk));
-  const double speed_slack = s_curve_relative_tolerance * v_limit + s_curve_absolute_tolerance;
-  if (v_entry > v_limit + speed_slack || v_exit > v_limit + speed_slack)
-    throw Error(fmt::format(
-        "speed profile: entry speed {} mm/s or exit speed {} mm/s exceeds the move's limit {} mm/s",
-        v_entry, v_exit, v_limit));
-  v_entry = std::min(v_entry, v_limit);
-  v_exit = std::min(v_exit, v_limit);
+  const double speed_slack = detail::clamp_end_speeds(v_entry, v_limit, v_exit);
 
   SpeedProfile p;
   p.v_entry_mm_per_s = v_entry;
@@ -177,7 +164,7 @@ SpeedProfile SpeedProfile::make_s_curve(double length_mm, double v_entry, double
         length_mm, v_limit));
 
   const double ramp = s_curve_ramp_length_mm(v_entry, v_exit, accel, jerk);
-  const double length_slack = s_curve_relative_tolerance * length_mm + s_curve_absolute_tolerance;
+  const double length_slack = speed_profile_relative_tolerance * length_mm + speed_profile_absolute_tolerance;
   if (ramp > length_mm + length_slack)
     throw Error(fmt::format(
         "speed profile: exit speed {} mm/s is not reachable from entry speed {} mm/s within {} mm "

@@ -4,6 +4,8 @@
 // the three evaluators below hand an S-curve profile to its state_at().
 #include <glassgrind/planner/toolpath.hpp>
 
+#include "speed_checks.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,18 +14,16 @@
 namespace glassgrind::planner {
 namespace {
 
-/// Relative slack on speeds and on the reachability test |v_entry² − v_exit²| ≤ 2aL:
-/// the feed planner's look-ahead produces exactly-reachable pairs up to rounding.
-constexpr double speed_profile_relative_tolerance = 1e-9;
-/// Absolute floor of that slack (mm²/s² for squared speeds, mm/s for speeds).
-constexpr double speed_profile_absolute_tolerance = 1e-12;
+using detail::speed_profile_absolute_tolerance;
+using detail::speed_profile_relative_tolerance;
 
 bool finite_nonnegative(double x) { return std::isfinite(x) && x >= 0.0; }
 
 }  // namespace
 
-SpeedProfile SpeedProfile::make(double length_mm, double v_entry, double v_limit, double v_exit,
-                                double accel) {
+namespace detail {
+
+void check_move_inputs(double length_mm, double v_entry, double v_limit, double v_exit) {
   if (!finite_nonnegative(length_mm))
     throw Error(fmt::format("speed profile: move length {} mm must be finite and >= 0", length_mm));
   if (!finite_nonnegative(v_entry) || !finite_nonnegative(v_exit) ||
@@ -31,10 +31,9 @@ SpeedProfile SpeedProfile::make(double length_mm, double v_entry, double v_limit
     throw Error(fmt::format(
         "speed profile: speeds must be finite and >= 0 (entry {}, limit {}, exit {} mm/s)",
         v_entry, v_limit, v_exit));
-  if (!finite_nonnegative(accel))
-    throw Error(fmt::format("speed profile: acceleration {} mm/s² must be finite and >= 0",
-                            accel));
+}
 
+double clamp_end_speeds(double& v_entry, double v_limit, double& v_exit) {
   const double speed_slack =
       speed_profile_relative_tolerance * v_limit + speed_profile_absolute_tolerance;
   if (v_entry > v_limit + speed_slack || v_exit > v_limit + speed_slack)
@@ -43,6 +42,18 @@ SpeedProfile SpeedProfile::make(double length_mm, double v_entry, double v_limit
         v_entry, v_exit, v_limit));
   v_entry = std::min(v_entry, v_limit);
   v_exit = std::min(v_exit, v_limit);
+  return speed_slack;
+}
+
+}  // namespace detail
+
+SpeedProfile SpeedProfile::make(double length_mm, double v_entry, double v_limit, double v_exit,
+                                double accel) {
+  detail::check_move_inputs(length_mm, v_entry, v_limit, v_exit);
+  if (!finite_nonnegative(accel))
+    throw Error(fmt::format("speed profile: acceleration {} mm/s² must be finite and >= 0",
+                            accel));
+  const double speed_slack = detail::clamp_end_speeds(v_entry, v_limit, v_exit);
 
   SpeedProfile p;
   p.v_entry_mm_per_s = v_entry;

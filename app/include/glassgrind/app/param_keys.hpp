@@ -57,8 +57,6 @@ struct ParamOverrides {
   /// Sets every given value on p. Throws Error naming the option if a value
   /// is out of its key's range.
   void apply(planner::PlanParams& p) const;
-  /// Whether any key was given.
-  bool any() const;
 };
 
 /// Adds `--<flag>` for every key to cmd (help text with the key's default
