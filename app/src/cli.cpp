@@ -213,28 +213,6 @@ Part read_part_stdin(const std::string& format) {
   return read_part_text(text, "<stdin>", f == PartFormat::by_extension ? PartFormat::gcode : f);
 }
 
-nlohmann::json corner_solution_json(double phi_deg, const planner::PlanParams& p, const planner::FourArcSolution& s) {
-  auto pt = [](const geometry::Vec2& v) { return nlohmann::json::array({v.x(), v.y()}); };
-  return {{"phi_deg", phi_deg},
-          {"interior_angle_deg", 2 * phi_deg},
-          {"wheel_radius_mm", p.wheel.radius_mm},
-          {"depth_mm", p.process.depth_mm},
-          {"d_mm", s.d_mm},
-          {"theta1_deg", rad_to_deg(s.theta1_rad)},
-          {"theta2_deg", rad_to_deg(s.theta2_rad)},
-          {"R_mm", s.big_r_mm},
-          {"r_mm", s.small_r_mm},
-          {"v_c1_mm_per_min", mm_per_s_to_mm_per_min(s.v_c1_mm_per_s)},
-          {"v_c2_mm_per_min", mm_per_s_to_mm_per_min(s.v_c2_mm_per_s)},
-          {"v_trans_mm_per_min", mm_per_s_to_mm_per_min(s.v_trans_mm_per_s)},
-          {"v_approach_mm_per_min", mm_per_s_to_mm_per_min(s.v_approach_mm_per_s)},
-          {"length_ab_mm", s.length_ab_mm()},
-          {"length_bc_mm", s.length_bc_mm()},
-          {"points", {{"A", pt(s.a)}, {"B", pt(s.b)}, {"C", pt(s.c)}, {"D", pt(s.d)}, {"E", pt(s.e)}}},
-          {"fallback", s.fallback},
-          {"note", s.note}};
-}
-
 void print_corner_solution(double phi_deg, const planner::PlanParams& p, const planner::FourArcSolution& s,
                            std::ostream& out) {
   auto pt = [](const geometry::Vec2& v) { return fmt::format("({:10.5f}, {:10.5f})", v.x(), v.y()); };

@@ -414,6 +414,12 @@ EncodedTables write_run_files(const ScenarioResult& result, std::size_t i, const
 
 }  // namespace
 
+nlohmann::json report_document(const ScenarioResult& result, const std::vector<CheckRow>& rows) {
+  nlohmann::json doc = result.report;
+  doc["expectations"] = rows;
+  return doc;
+}
+
 void write_report(const ScenarioResult& result, const fs::path& dir, bool pages, const std::vector<CheckRow>& rows,
                   const SampleSelection& samples) {
   samples.validate();
@@ -433,8 +439,7 @@ void write_report(const ScenarioResult& result, const fs::path& dir, bool pages,
     if (pages && n > 0) write_pages(result.runs, result.scenario.name, rows, out);
     written.get();
   }
-  nlohmann::json doc = result.report;
-  doc["expectations"] = rows;
+  nlohmann::json doc = report_document(result, rows);
   for (std::size_t i = 0; i < n; ++i)
     doc["runs"][result.runs[i].name]["files"] = files_json(tables[i].samples, tables[i].deviation, samples);
   write_file_atomic(out / "report.json", doc.dump(2) + "\n");

@@ -4,6 +4,7 @@
 // samples[-<strategy>].csv.zst, deviation[-<strategy>].csv.zst,
 // wheel[-<strategy>].ngc and the PNG pages. The schema and the precision of
 // every CSV column are documented in docs/report-schema.md.
+#include <glassgrind/planner/four_arc.hpp>
 #include <glassgrind/sim/run.hpp>
 
 #include <nlohmann/json.hpp>
@@ -50,6 +51,11 @@ nlohmann::json report_json(const ReportMeta& meta, const std::vector<NamedRun>& 
 /// corners as report.json writes them (without kinematics and removal), the
 /// path length (mm), the number of moves and the planned cycle time (s).
 nlohmann::json plan_json(const planner::ToolPath& path);
+
+/// One corner's four-arc construction (`corner --json`): the inputs (phi,
+/// R_T, d_c), d, theta1, theta2, R, r, the speeds in mm/min, the arc lengths,
+/// the points A-E in the corner's local frame, and the fallback note.
+nlohmann::json corner_solution_json(double phi_deg, const planner::PlanParams& params, const planner::FourArcSolution& s);
 
 /// One run's part of report.json (runs.<strategy>).
 nlohmann::json run_json(const sim::RunResult& run);

@@ -70,6 +70,11 @@ void refuse_if_too_large(const std::vector<planner::ToolPath>& paths, const Scen
 ScenarioResult run_scenario(const Scenario& scenario, const Progress& progress = {},
                             const std::optional<SampleSelection>& encode_tables = {});
 
+/// report.json as write_report writes it, but for the runs' "files"
+/// entries (they record the tables written): result.report with the
+/// expectation rows.
+nlohmann::json report_document(const ScenarioResult& result, const std::vector<CheckRow>& rows);
+
 /// Writes the report folder atomically: samples*.csv.zst (the cycles that
 /// samples selects; none with Mode::none; result.tables if they hold that), deviation*.csv.zst, wheel*.ngc,
 /// unless pages is false the PNG pages (compare.png as well when there are
