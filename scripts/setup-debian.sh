@@ -8,6 +8,9 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libdxflib-dev libbenchmark-dev libzstd-dev
+  # the Python module (python/, GLASSGRIND_PYTHON), its pytest suite and the
+  # matplotlib example (examples/), all for Debian's /usr/bin/python3
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-pil
   # LinuxCNC's rs274 G-code interpreter: a test oracle only (tests/planner/
   # test_gcode_oracle.cpp compares the reader with it), never linked
   linuxcnc-uspace
