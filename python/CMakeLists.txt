@@ -22,14 +22,14 @@ target_link_libraries(glassgrind_python PRIVATE glassgrind::app glassgrind::warn
 
 if(GLASSGRIND_TESTS)
   # The pytest suite: the paper's numbers, a simulation against the CLI's
-  # report.json, the arrays and the errors. -p no:cacheprovider: the source
-  # tree stays clean.
+  # report.json, the arrays and the errors. No .pytest_cache, no __pycache__:
+  # the source tree stays clean.
   add_test(NAME python.pytest
     COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests")
   set_tests_properties(python.pytest PROPERTIES
     LABELS python
     TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};GLASSGRIND_CLI=$<TARGET_FILE:glassgrind>;GLASSGRIND_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;GLASSGRIND_CLI=$<TARGET_FILE:glassgrind>;GLASSGRIND_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
   # The example, once, into the build tree (it replaces only its own PNG of
   # the previous run).
   add_test(NAME python.example.corner_h_eq
@@ -38,5 +38,5 @@ if(GLASSGRIND_TESTS)
   set_tests_properties(python.example.corner_h_eq PROPERTIES
     LABELS python
     TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()

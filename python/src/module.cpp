@@ -182,6 +182,7 @@ PYBIND11_MODULE(glassgrind, m) {
   m.attr("__version__") = std::string(app::version_string());
   register_error(m);
 
+  // in the order of planner::Phase (planner/toolpath.hpp): phase_index indexes it
   py::list phases;
   for (planner::Phase p : {planner::Phase::lead_in, planner::Phase::approach, planner::Phase::decelerate,
                            planner::Phase::constant, planner::Phase::accelerate, planner::Phase::leave,
@@ -190,21 +191,20 @@ PYBIND11_MODULE(glassgrind, m) {
   m.attr("PHASES") = py::tuple(phases);
 
   m.def("plan", &plan, py::arg("part"), py::kw_only(), py::arg("format") = "auto",
-        "plan(part, *, format='auto', **params) -> dict\n\n"
-        "Plans the wheel-centre path of a part program (.ngc .nc .cnc .iso .tap .gcode .dxf, or by format= "
-        "'gcode' | 'dxf') or of a scenario (.toml, with its parameters), like `glassgrind plan PART --json`: "
-        "the parameters, the corners as report.json names them, the path length (mm), the moves and the planned "
-        "cycle time (s).\n\n"
+        "Returns a dict: plans the wheel-centre path of a part program (.ngc .nc .cnc .iso .tap .gcode .dxf, "
+        "or by format= 'gcode' | 'dxf') or of a scenario (.toml, with its parameters), like "
+        "`glassgrind plan PART --json`: the parameters, the corners as report.json names them, the path length "
+        "(mm), the moves and the planned cycle time (s).\n\n"
         "params: the scenario's numeric keys, by key (radius_mm=100) or with their table "
         "(**{'wheel.radius_mm': 100}), over the scenario's values; and strategy ('four-arc' | 'pivot' | "
         "'extend'), accel_model ('paper' | 'axis'), feed_profile ('trapezoid' | 's-curve'). "
         "Raises glassgrind.Error (a ValueError) on bad input, with file:line:column where there is one.");
 
   m.def("corner", &corner, py::arg("phi_deg"),
-        "corner(phi_deg, **params) -> dict\n\n"
-        "The four-arc construction of one corner of half interior angle phi_deg (0 < phi < 90), like "
-        "`glassgrind corner --phi PHI --json`: d, theta1, theta2, R, r, the speeds (mm/min), the arc lengths "
-        "and the points A-E in the corner's frame (Q at the origin, the incoming edge on the x axis). "
+        "Returns a dict: the four-arc construction of one corner of half interior angle phi_deg "
+        "(0 < phi < 90), like `glassgrind corner --phi PHI --json`: d, theta1, theta2, R, r, the speeds "
+        "(mm/min), the arc lengths and the points A-E in the corner's frame (Q at the origin, the incoming "
+        "edge on the x axis). "
         "params: the numeric keys, as for plan(); the defaults are the paper's section 4.");
 
   py::class_<Simulation, std::shared_ptr<Simulation>>(
@@ -233,7 +233,7 @@ PYBIND11_MODULE(glassgrind, m) {
             return cycle_columns(run_of(self.cast<const Simulation&>(), strategy).result, self);
           },
           py::arg("strategy") = py::none(),
-          "samples(strategy=None) -> dict of numpy arrays, one entry per interpolation cycle: the columns of "
+          "A dict of numpy arrays, one value per interpolation cycle: the columns of "
           "samples.csv by the same names (t_s, s_mm, x_mm, ..., h_eq_mm, a_e_mm, ...), but corner_index "
           "(0-based, -1 off the corners; samples.csv's corner is corner_index + 1) and phase_index (into "
           "glassgrind.PHASES) for corner and phase; no q_w or volume_rate (removed_area_mm2 / period_s). "
@@ -245,17 +245,16 @@ PYBIND11_MODULE(glassgrind, m) {
             return deviation_columns(run_of(self.cast<const Simulation&>(), strategy).result, self);
           },
           py::arg("strategy") = py::none(),
-          "deviation(strategy=None) -> dict of numpy arrays, one entry per station along the part (s_mm, x_mm, "
+          "A dict of numpy arrays, one value per station along the part (s_mm, x_mm, "
           "y_mm, undercut_mm, overcut_mm): deviation.csv's columns, read-only views.");
 
   m.def("simulate", &simulate, py::arg("source"), py::kw_only(), py::arg("machine") = py::none(),
         py::arg("wheel") = py::none(), py::arg("format") = "auto", py::arg("engine") = py::none(),
         py::arg("out") = py::none(), py::arg("pages") = true, py::arg("samples") = "all",
-        "simulate(source, *, machine=None, wheel=None, format='auto', engine=None, out=None, pages=True, "
-        "samples='all', **params) -> Simulation\n\n"
-        "Plans, interpolates and grinds, like `glassgrind simulate`: source is a scenario (.toml), or a part "
-        "program run on the profiles machine= and wheel= (names in profiles/ or .toml files; default the "
-        "paper's section 4). engine: 'fast' | 'reference' (default the scenario's). params: as for plan(); "
+        "Returns a Simulation. Plans, interpolates and grinds, like `glassgrind simulate`: source is a scenario "
+        "(.toml), or a part program run on the profiles machine= and wheel= (names in profiles/ or .toml "
+        "files; default the paper's section 4). engine: 'fast' | 'reference' (default the scenario's). "
+        "params: as for plan(); "
         "strategy= runs that one strategy. Nothing is written unless out= names a report folder: it is then "
         "written as the command writes it (built beside, swapped in whole; only an empty folder or an earlier "
         "glassgrind report is replaced), with the PNG pages unless pages=False and the samples selected by "

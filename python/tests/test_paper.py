@@ -2,6 +2,7 @@
 """The paper's section 4 numbers through the module (docs/paper.md, "Check values")."""
 import json
 import math
+import os
 import subprocess
 
 import pytest
@@ -91,3 +92,19 @@ def test_plan_equals_the_commands_json(cli, curtain_wall):
     assert p == json.loads(out)
     assert {c["strategy"] for c in p["corners"] if c["convexity"] == "convex"} == {"pivot"}
     assert p["params"]["machine"]["period_s"] == 0.002
+
+
+def test_the_readmes_python_lines_run_and_say_what_they_show(curtain_wall):
+    readme = (curtain_wall.parents[2] / "README.md").read_text()
+    section = readme.split("## Python\n", 1)[1]
+    code = section.split("```python\n", 1)[1].split("```", 1)[0]
+    assert len(code.strip().splitlines()) < 10
+    scope = {}
+    cwd = os.getcwd()
+    os.chdir(curtain_wall.parents[2])
+    try:
+        exec(compile(code, "README.md", "exec"), scope)
+    finally:
+        os.chdir(cwd)
+    assert scope["sim"].report["runs"]["pivot"]["summary"]["cycle_time_s"] == pytest.approx(104.2, abs=0.05)
+    assert scope["h_eq"].base is scope["sim"]
