@@ -47,6 +47,9 @@ struct Simulation {
   app::ScenarioResult result;
   nlohmann::json report;              ///< as report.json (with out=: the file written)
   std::optional<fs::path> out;        ///< the report folder written, if any
+  /// report as Python objects, made at the first access of .report (a
+  /// curtain wall's report is 1.1 MB of JSON: not made again at each access)
+  py::object report_dict;
 };
 
 bool is_scenario(const fs::path& p) { return p.extension() == ".toml"; }
@@ -212,9 +215,13 @@ PYBIND11_MODULE(glassgrind, m) {
       "What simulate() returns: the report (the dict of report.json) and, per strategy, the per-cycle samples "
       "and the deviation stations as read-only numpy arrays that view the run's own vectors (no copy).")
       .def_property_readonly(
-          "report", [](const Simulation& s) { return to_python(s.report); },
-          "report.json as a dict (a new dict at each access). Without out= it has no runs.<strategy>.files "
-          "entries: they record the files written.")
+          "report",
+          [](Simulation& s) {
+            if (!s.report_dict) s.report_dict = to_python(s.report);
+            return s.report_dict;
+          },
+          "report.json as a dict, the same dict at each access (copy.deepcopy it to change it). Without out= "
+          "it has no runs.<strategy>.files entries: they record the files written.")
       .def_property_readonly(
           "strategies",
           [](const Simulation& s) {
