@@ -92,6 +92,8 @@ StagedDir::StagedDir(fs::path final_dir, FolderKind kind) : kind_(std::move(kind
     if (is_stale_staging(e, prefix)) fs::remove_all(e.path(), ec);
   staging_ = parent / (prefix + std::to_string(::getpid()));
   fs::remove_all(staging_, ec);  // our own, from an earlier attempt in this process
+  // no signal between the folder's creation and its registration for cleanup
+  const DeferSignals deferred;
   if (::mkdir(staging_.c_str(), 0777) != 0)
     throw Error(fmt::format("cannot create the {} {}: {}", kind_.what, staging_.string(), errno_text()));
   cleanup_.emplace(staging_, true);

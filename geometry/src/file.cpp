@@ -18,6 +18,7 @@
 #include <mutex>
 #include <optional>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 namespace glassgrind {
@@ -109,6 +110,14 @@ struct CleanupSlot {
   char path[PATH_MAX] = {};
 };
 CleanupSlot cleanup_slots[max_cleanup_slots];
+/// Threads inside a DeferSignals: creating an output not yet registered.
+std::atomic<int> outputs_being_created{0};
+/// Set by the handler on entry: from then on no output is created.
+std::atomic<bool> interrupted{false};
+/// How long the handler waits for them: 1000 × 1 ms at most (a creation is
+/// one system call and a registration; a second means the thread is stuck).
+constexpr int max_creation_waits = 1000;
+constexpr long creation_wait_ns = 1'000'000;
 std::atomic<int> child_slots[max_child_slots];
 
 /// Empties a folder one level deep and removes it (async-signal-safe).
@@ -138,6 +147,16 @@ void remove_flat_folder(const char* path) {
 }
 
 extern "C" void on_interrupt(int sig) {
+  // Another thread may be between creating an output and registering it
+  // (DeferSignals keeps the signal from that thread itself): wait for it, a
+  // bounded time, so that its output is registered and removed below.
+  // interrupted and outputs_being_created are sequentially consistent, so
+  // either that thread sees interrupted and stops, or this one sees it.
+  interrupted.store(true);
+  for (int i = 0; i < max_creation_waits && outputs_being_created.load() > 0; ++i) {
+    const struct timespec pause {0, creation_wait_ns};
+    ::nanosleep(&pause, nullptr);
+  }
   for (auto& c : child_slots)
     if (const int pid = c.load(std::memory_order_acquire); pid > 0) ::kill(pid, SIGTERM);
   for (auto& s : cleanup_slots) {
@@ -166,6 +185,33 @@ void install_handler() {
 }
 
 }  // namespace
+
+namespace {
+/// The signals on_interrupt handles.
+sigset_t handled_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&set, sig);
+  return set;
+}
+}  // namespace
+
+DeferSignals::DeferSignals() {
+  const sigset_t set = handled_signals();
+  ::pthread_sigmask(SIG_BLOCK, &set, &previous_);
+  outputs_being_created.fetch_add(1);
+  if (interrupted.load()) {
+    // the handler has begun in another thread and will end the process: no
+    // new output may appear after its sweep
+    outputs_being_created.fetch_sub(1);
+    for (;;) ::pause();
+  }
+}
+
+DeferSignals::~DeferSignals() {
+  outputs_being_created.fetch_sub(1);
+  ::pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
+}
 
 InterruptCleanup::InterruptCleanup(const fs::path& path, bool folder) : slot_(-1) {
   install_handler();
@@ -283,12 +329,14 @@ void write_file_atomic(const fs::path& path, std::string_view content, const Rep
   fs::path tmp_name = dir / target.filename();
   tmp_name += ".tmp-XXXXXX";
   std::string tmpl = tmp_name.string();
+  std::optional<DeferSignals> deferred(std::in_place);  // no signal between mkstemp and the registration
   Fd fd(::mkstemp(tmpl.data()));
   if (fd.fd < 0)
     throw Error(fmt::format("cannot create a temporary file in {}: {}", dir.string(), errno_text(errno)));
   std::optional<InterruptCleanup> cleanup;
   try {
     cleanup.emplace(tmpl, false);
+    deferred.reset();
     write_all(fd.fd, content, path);
     if (::fchmod(fd.fd, mode) != 0 || ::fsync(fd.fd) != 0)
       throw Error(fmt::format("cannot write {}: {}", path.string(), errno_text(errno)));

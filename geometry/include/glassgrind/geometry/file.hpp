@@ -10,6 +10,7 @@
 #include <glassgrind/geometry/error.hpp>
 
 #include <cstdint>
+#include <signal.h>  // sigset_t (POSIX)
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -65,6 +66,23 @@ class InterruptCleanup {
 
  private:
   int slot_;
+};
+
+/// Holds back the catchable signals InterruptCleanup handles (SIGINT, SIGTERM,
+/// SIGHUP, SIGQUIT) in this thread while it lives; one that arrives meanwhile
+/// is delivered when it ends, and the handler, if another thread runs it,
+/// waits (at most a second) until every DeferSignals has ended. Creating an
+/// output and registering it for cleanup happen under one, or a signal
+/// between the two would leave the output behind. Keep it that short.
+class DeferSignals {
+ public:
+  DeferSignals();
+  DeferSignals(const DeferSignals&) = delete;
+  DeferSignals& operator=(const DeferSignals&) = delete;
+  ~DeferSignals();
+
+ private:
+  sigset_t previous_;
 };
 
 /// Registers a child process that is sent SIGTERM if this process is ended by
