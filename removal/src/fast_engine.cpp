@@ -110,16 +110,24 @@
 // with every piece, and the next run_pause_cycles cycles take every piece
 // straight away. finish() is unchanged: it takes every piece.
 //
-// Conservation on a lagging path (not fixed here, see the report of
-// issue 16): arc pieces are fitted to samples, but between samples the
-// model's wheel moves on the chord, whose stadium falls short of the arc's
-// outer ring by the sagitta s²/(8r) (7e-7 mm for 0.06 mm steps at r =
-// 625 mm). While the wheel grinds to the part those scallops lie in the part;
-// when it leaves stock on an arc's outer side (the lagging wheel leaves
-// 3.2 µm on the curtain wall's concave 700 mm arcs) they lie in the stock,
-// and the arc pieces' sweeps count them neither removed (F_k excludes them)
-// nor remaining (finish() subtracts them): 2/3 · s · s²/(8r) per step,
-// 2e-6 of the curtain wall's stock.
+// Conservation on a lagging path. Arc pieces are fitted to samples, but
+// between samples the model's wheel moves on the chord, whose stadium falls
+// short of the arc's outer ring by the sagitta s²/(8r) (7e-7 mm for 0.06 mm
+// steps at r = 625 mm) and reaches beyond its inner ring by about as much.
+// While the wheel grinds to the part those scallops lie in the part; when
+// it leaves stock on an arc's outer side (the lagging wheel leaves 3.2 µm
+// on the curtain wall's concave 700 mm arcs) they lie in the stock, and
+// with the arc sweeps subtracted at finish() they were counted neither
+// removed (F_k excludes them) nor remaining: 2/3 · s · s²/(8r) per step,
+// 2e-6 of the curtain wall's stock. So finish() subtracts, for the annular
+// sector of an arc piece, one whose radii are moved to give it the area of
+// the union of its steps' chord stadiums beyond the end discs (from Σ s³
+// over the piece's steps, kept per sample: chord_equivalent_sectors), as
+// its polygons already have the area of their circles: the scallops count
+// as remaining, to O(θ²) of their area (θ = s/r, 1e-8). The exclusions
+// of the cycles still take the arc sweeps, so a later cycle passing over a
+// scallop (a revisit: the loop closure's few millimetres) does not count it;
+// that is left as it was.
 //
 // Coordinates are local to the part (make_engine translates the workpiece
 // and every wheel centre by the part's rounded box centre, exactly), so the
@@ -311,6 +319,7 @@ class FastEngine final : public Engine {
                                              stock_, all.inflated(R));
         record(m, fr, 0.0);
         path_.add(c);
+        cube_sum_.assign(1, 0.0);
         prev_ = c;
         have_ref_ = false;
         return m;
@@ -509,6 +518,8 @@ class FastEngine final : public Engine {
   /// Records the wheel centre c of this cycle in the path.
   void advance(const Vec2& c) {
     const std::size_t nclosed = path_.closed().size();
+    const double s = (c - prev_).norm();
+    cube_sum_.push_back(cube_sum_.back() + s * s * s);
     path_.add(c);
     for (std::size_t i = nclosed; i < path_.closed().size(); ++i) {
       pieces_.add(reach_box(static_cast<int>(i)));
@@ -622,6 +633,7 @@ class FastEngine final : public Engine {
   std::vector<Ring> remaining_rings() {
     std::vector<Ring> out;
     const std::vector<Sweep> sweeps = path_.all_sweeps(wp_.R);
+    const std::vector<Sweep> chord_sectors = chord_equivalent_sectors(sweeps);
     std::vector<Box> boxes(sweeps.size());
     for (std::size_t i = 0; i < sweeps.size(); ++i) boxes[i] = sweeps[i].box();
     BoxTree tree;
@@ -684,7 +696,9 @@ class FastEngine final : public Engine {
         const Box left = reg.bbox();
         if (PathRecorder::core_box_distance(w, left) > w.rho + clear_tolerance_mm) continue;
         const Box focus = left.inflated(0.01);
-        for (const Ring& poly : w.polygons(finish_chord_mm, focus)) {
+        std::vector<Ring> polys = w.polygons(finish_chord_mm, focus);
+        if (w.is_arc) polys.front() = chord_sectors[static_cast<std::size_t>(s)].polygon(finish_chord_mm, focus);
+        for (const Ring& poly : polys) {
           const Ring piece = clip_convex(poly, focus);
           if (piece.size() < 3) continue;
           reg.difference(ExactRegion::polygon(piece));
@@ -706,6 +720,41 @@ class FastEngine final : public Engine {
       const Vec2 centre(ox + (i + 1.5) * tile_mm, oy + (j + 0.5) * tile_mm);
       if (!stock_.inside(centre)) continue;
       for (int g = i + 1; g < next; ++g) visit(g, j, true);
+    }
+    return out;
+  }
+
+  /// For every arc sweep of the path (sweeps: PathRecorder::all_sweeps, in
+  /// piece order), the same sweep with the radii of its annular sector
+  /// moved so that the sector has the area of what the chord stadiums of
+  /// its steps sweep beyond its end discs (the model's wheel moves on the
+  /// chord between samples): per step of length s on radius r (R = rho),
+  /// the outer ring falls short by the scallop r (2r + R) θ³ / 24 and the
+  /// inner one reaches beyond by (r − R)(2r + R) θ³ / 24, θ = s / r (to
+  /// relative O(θ²), 1e-8 here). See "Conservation on a lagging path".
+  /// Segment sweeps are returned as they are.
+  std::vector<Sweep> chord_equivalent_sectors(const std::vector<Sweep>& sweeps) const {
+    std::vector<Sweep> out = sweeps;
+    const auto& closed = path_.closed();
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      Sweep& w = out[i];
+      const double turn = std::abs(w.sweep);
+      if (!w.is_arc || !(turn > 0.0)) continue;
+      const PathRecorder::Piece& pc = i < closed.size() ? closed[i] : path_.current();
+      const double cubes = cube_sum_[static_cast<std::size_t>(pc.last)] - cube_sum_[static_cast<std::size_t>(pc.first)];
+      const double r = w.r, R = w.rho;
+      const double theta3 = cubes / (r * r * r);  // Σ θ³ over the piece's steps
+      // a sector's ring of radius ρ whose area changes by −a over the turn: ρ² − 2a/turn
+      auto moved = [&](double rho, double a) { return rho - (2.0 * a / turn) / (rho + std::sqrt(std::max(0.0, rho * rho - 2.0 * a / turn))); };
+      const double outer = moved(r + R, r * (2.0 * r + R) * theta3 / 24.0);
+      // the sector about o when r <= R: no inner ring (Sweep::polygons)
+      const double inner = r > R + 1e-9 ? moved(r - R, (r - R) * (2.0 * r + R) * theta3 / 24.0) : r - R;
+      if (!(r > R + 1e-9)) {
+        w.r = w.rho = 0.5 * outer;  // still a sector about o, of radius outer
+        continue;
+      }
+      w.r = 0.5 * (outer + inner);
+      w.rho = 0.5 * (outer - inner);
     }
     return out;
   }
@@ -925,6 +974,9 @@ class FastEngine final : public Engine {
   int run_pause_ = 0;          ///< cycles left before runs are tried again after a fallback
   std::map<std::tuple<int, int, double>, std::optional<RunFit>> run_fits_;  ///< fit_cached's
   std::vector<int> relevant_;
+  /// Σ |c_(j+1) − c_j|³ (mm³) over the recorded samples j < i, by sample
+  /// index i of path_ (chord_equivalent_sectors)
+  std::vector<double> cube_sum_;
   GrowingBoxIndex pieces_;  ///< reach_box of every closed piece, by piece number
   Box roi_;
   Vec2 ref_ = Vec2::Zero();

@@ -131,3 +131,38 @@ TEST_CASE("the engines agree cycle by cycle on a lagging path through a pivot co
   CHECK(sf.conservation_error_rel < 1e-6);
   CHECK(sr.conservation_error_rel < 1e-6);
 }
+
+TEST_CASE("stock left on the outer side of an arc is conserved: the chords' scallops count as remaining",
+          "[removal][lag][conservation]") {
+  // A plate whose lower edge is a concave arc of radius 700 mm about o; the
+  // wheel runs on the arc 625 − 0.0032 mm about o (as a lagging servo does on
+  // the curtain wall's concave arcs), so 3.2 µm of stock stays on the arc's
+  // outer side, in steps of 0.3 mm (300 mm/s at 1 ms). Between two samples
+  // the model's wheel moves on the chord, whose stadium falls short of the
+  // arc piece's outer ring by the scallop r (2r + R) θ³ / 24 per step: here
+  // 3.3e-5 of the stock in all (2.5e-5 of it in the stock left), which
+  // finish() must count as remaining.
+  const Vec2 o(0.0, -650.0);
+  constexpr double r_part = 700.0, half_w = 100.0, top = 200.0;
+  const double a_right = std::asin(std::sqrt(r_part * r_part - half_w * half_w) / r_part);  // angle of (100, y)
+  const double a_left = pi - a_right;
+  const Vec2 right = o + r_part * geometry::unit(a_right), left = o + r_part * geometry::unit(a_left);
+  removal::WorkpieceSpec spec;
+  spec.part.segments = {Segment::arc(o, r_part, a_left, a_right - a_left), Segment::line(right, {half_w, top}),
+                        Segment::line({half_w, top}, {-half_w, top}), Segment::line({-half_w, top}, left)};
+  spec.stock_mm = d_c;
+  spec.wheel_radius_mm = R_T;
+  const double r_path = r_part - R_T - 0.0032, step = 0.3;
+  const double a0 = a_left + 0.05, a1 = a_right - 0.05;
+  const int n = static_cast<int>(std::ceil(r_path * (a0 - a1) / step));
+  auto e = make_fast_engine(build_workpiece(spec));
+  for (int k = 0; k <= n; ++k) e->step(o + r_path * geometry::unit(a0 + (a1 - a0) * k / n), Vec2::Zero(), 1e-3);
+  const removal::FinalShape shape = e->finish();
+  // what the scallops amount to, against which the check is made
+  const double theta = (a0 - a1) / n;
+  const double scallops = n * r_path * (2 * r_path + R_T) * theta * theta * theta / 24.0;
+  INFO("conservation " << shape.conservation_error_rel << ", scallops " << scallops / shape.initial_stock_mm2
+                       << " of the stock " << shape.initial_stock_mm2 << " mm²");
+  REQUIRE(scallops > 5e-6 * shape.initial_stock_mm2);  // the case is one that shows them
+  CHECK(shape.conservation_error_rel <= 1e-6);
+}
