@@ -352,9 +352,10 @@ class FastEngine final : public Engine {
       // R + ε/2, closed pieces R + (2 + i)ε growing with age order. A disc at
       // a piece end that a neighbour with a larger radius contains is left
       // out of the boundary (it cannot bound F).
+      // (relevant_ is in piece order: refresh() sorts it, advance() appends
+      // the pieces it closes, so it needs no sort per cycle)
       ex_.clear();
       ex_piece_.clear();
-      std::sort(relevant_.begin(), relevant_.end());
       const int ncl = static_cast<int>(path_.closed().size());
       for (std::size_t i = 0; i < relevant_.size(); ++i) {
         Sweep w = path_.closed_sweep(relevant_[i]);

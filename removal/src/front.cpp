@@ -806,6 +806,7 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
     return (first ? (m - sc1).squaredNorm() : sq_dist_to_segment(m, sc0, sc1)) <= rho_s * rho_s;
   };
   std::size_t si = 0;
+  int last_hit = -1;  // the exclusion that last contained a piece
   for (int i = 0; i < n_all; ++i) {
     const std::size_t sb = si;
     while (si < sp_.size() && sp_[si].e == i) ++si;
@@ -832,8 +833,14 @@ FrontResult FrontSolver::solve(const Vec2& c0, const Vec2& c1, bool first, doubl
       }
       const Vec2 m = e.arc ? arc_mid(e, x, y, px, py) : Vec2(0.5 * (px + py));
       if (e.owner != 0 && !in_sigma(m)) return;
+      // any exclusion containing m drops the piece: the last one that did is
+      // tried first (on a lagging path dozens of them overlap near a tip)
+      if (last_hit >= 0 && last_hit + 1 != e.owner && ex[static_cast<std::size_t>(last_hit)].contains(m)) return;
       for (std::size_t j = 0; j < ex.size(); ++j)
-        if (static_cast<int>(j) + 1 != e.owner && ex[j].contains(m)) return;
+        if (static_cast<int>(j) + 1 != e.owner && ex[j].contains(m)) {
+          last_hit = static_cast<int>(j);
+          return;
+        }
       if (e.own) {
         // an end cap bounds its arc sweep only outside the arc's angular
         // range (inside it the cap lies in the annular sector, tangent to
