@@ -387,8 +387,9 @@ increasing = ["pivot", "extend", "four-arc"]
     servo_scenarios()
 
 
-def servo_table(kv, vff=0.0):
-    return f"\n[simulation]\nremoval = false\n\n[servo]\nkv_per_s = {kv}\nvelocity_feedforward = {vff}\n"
+def servo_table(kv, vff=0.0, removal=False):
+    return (f"\n[simulation]\nremoval = {'true' if removal else 'false'}\n\n"
+            f"[servo]\nkv_per_s = {kv}\nvelocity_feedforward = {vff}\n")
 
 
 def servo_scenarios():
@@ -446,6 +447,21 @@ def servo_scenarios():
         t += '"runs.extend.summary.max_tip_overcut_mm" = { max = 1e-6 }\n'
         t += f'"runs.pivot.summary.median_following_error_on_edges_mm" = {{ value = {v / gain!r}, rel = 0.01 }}\n'
         write(name, t + order, {})
+
+    # the pivot pass again, ground by the removal engine on the actual path:
+    # its tip overcut is the circle's loss on R_T as above, now measured on
+    # the ground shape, the stock it leaves on the concave 700 mm arcs is the
+    # loss on their wheel-centre radius 625 mm, and removed + remaining =
+    # initial holds. (One strategy: the engine costs ~17 s of CPU a pass on
+    # the lagging path, and the suite stays within a minute.)
+    name = "curtain-wall-servo-kv30-removal"
+    t = header(name, "the curtain wall's pivot pass on first-order axes, K_v = 30 1/s, ground by the removal engine",
+               "../curtain-wall/panel.ngc", ("pivot",), extra=servo_table(kv, removal=True))
+    t += f'"runs.pivot.summary.max_tip_overcut_mm" = {{ value = {circle_loss(RT, kv)!r}, rel = 0.01 }}\n'
+    t += f"# rho (1 - 1/sqrt(1 + (v/(rho K_v))^2)) with rho = 700 - R_T = 625 mm\n"
+    t += f'"runs.pivot.summary.max_undercut_mm" = {{ value = {circle_loss(700.0 - RT, kv)!r}, rel = 0.01 }}\n'
+    t += '"runs.pivot.summary.conservation_error_rel" = { max = 1e-6 }\n'
+    write(name, t, {})
 
     t = header("curtain-wall-servo-feedforward", "the curtain wall, K_v = 30 1/s with full velocity feedforward",
                "../curtain-wall/panel.ngc", ("four-arc", "pivot", "extend"), extra=servo_table(kv, 1.0))
