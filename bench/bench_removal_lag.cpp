@@ -14,12 +14,20 @@
 // exact_tiles = tiles of finish() that took an exact Boolean, run_cycles and
 // run_fallbacks = cycles solved with runs bounded, and with every piece after
 // the bounds disagreed.
+//
+// BM_lag_ratios puts the figures that matter side by side, measured in one
+// run (the machine is shared and noisy; the ratios use this process's CPU
+// time): lag_cost = the lagging pass's time over the commanded pass's, and,
+// on a slice of the lagging pass through its first corner (slice_cycles
+// samples), reference_cost = the reference engine's time over the fast
+// engine's on the same samples.
 #include "../removal/src/engines.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -129,6 +137,47 @@ BENCHMARK(BM_lag)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);
+
+/// CPU seconds of this process for fn().
+template <class Fn>
+double cpu_seconds(Fn&& fn) {
+  const std::clock_t t0 = std::clock();
+  fn();
+  return static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
+}
+
+/// Samples of the slice for the reference engine: the rectangle's lead-in,
+/// first edge and first pivot corner, and the transient after it.
+constexpr std::size_t slice_cycles = 2600;
+
+/// state.range(0): the shape, as for BM_lag.
+void BM_lag_ratios(benchmark::State& state) {
+  Job j = job(static_cast<int>(state.range(0)));
+  j.spec.stock_mm = d_c;
+  j.spec.wheel_radius_mm = R_T;
+  const char* shapes[] = {"rectangle", "disc", "racetrack"};
+  state.SetLabel(shapes[state.range(0)]);
+  auto pass = [&](const std::vector<Vec2>& c, removal::EngineKind kind, std::size_t n) {
+    auto e = kind == removal::EngineKind::fast ? make_fast_engine(build_workpiece(j.spec))
+                                               : removal::make_engine(kind, j.spec);
+    for (std::size_t k = 0; k < n; ++k) e->step(c[k], Vec2::Zero(), period_s);
+    benchmark::DoNotOptimize(e->finish().conservation_error_rel);
+  };
+  double cmd = 0.0, lag = 0.0, fast_slice = 0.0, ref_slice = 0.0;
+  const std::size_t slice = std::min(slice_cycles, j.lagging.size());
+  for (auto _ : state) {
+    cmd = cpu_seconds([&] { pass(j.commanded, removal::EngineKind::fast, j.commanded.size()); });
+    lag = cpu_seconds([&] { pass(j.lagging, removal::EngineKind::fast, j.lagging.size()); });
+    fast_slice = cpu_seconds([&] { pass(j.lagging, removal::EngineKind::fast, slice); });
+    ref_slice = cpu_seconds([&] { pass(j.lagging, removal::EngineKind::reference, slice); });
+  }
+  state.counters["lag_cost"] = lag / cmd;
+  state.counters["lag_real_time_factor_cpu"] = static_cast<double>(j.lagging.size()) * period_s / lag;
+  state.counters["commanded_real_time_factor_cpu"] = static_cast<double>(j.commanded.size()) * period_s / cmd;
+  state.counters["slice_cycles"] = static_cast<double>(slice);
+  state.counters["reference_cost"] = ref_slice / fast_slice;
+}
+BENCHMARK(BM_lag_ratios)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 
