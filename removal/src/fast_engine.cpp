@@ -108,7 +108,11 @@
 // boundary bounds F_k: the loop closure over a lead-in's transient), the
 // cycle is solved again with tighter runs (run_deviations_mm) and at last
 // with every piece, and the next run_pause_cycles cycles take every piece
-// straight away. finish() is unchanged: it takes every piece.
+// straight away. finish() is unchanged: it takes every piece. What that
+// leaves (the curtain wall's lagging pivot pass, 17.6 s of CPU for 104 s of
+// machining, against 0.34 s commanded): ~45 % the front solver near the
+// tips (sorting the crossings of the cycles solved with every piece), ~30 %
+// finish()'s overlays along the concave arcs, where the lag leaves stock.
 //
 // Conservation on a lagging path. Arc pieces are fitted to samples, but
 // between samples the model's wheel moves on the chord, whose stadium falls
