@@ -30,6 +30,7 @@ find_package(nlohmann_json REQUIRED)
 include(cmake/glassgrind_module.cmake)
 
 add_subdirectory(geometry)
+add_subdirectory(process)
 add_subdirectory(planner)
 add_subdirectory(removal)
 add_subdirectory(sim)

@@ -19,6 +19,7 @@ function(glassgrind_tests module)
 endfunction()
 
 glassgrind_tests(geometry)
+glassgrind_tests(process)
 glassgrind_tests(planner)
 glassgrind_tests(sim)
 glassgrind_tests(removal)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 #include <glassgrind/geometry/error.hpp>
+#include <glassgrind/process/params.hpp>
 
 #include <string>
 #include <string_view>
@@ -94,6 +95,10 @@ struct PlanParams {
   Process process;
   Machine machine;
   PlannerOptions planner;
+  /// The grinding-process model (forces, power, chip thickness): off unless
+  /// a wheel speed is given. The planner does not use it; app validates it
+  /// (GrindingParams::validate) where it reads a scenario or options.
+  process::GrindingParams grinding;
   /// Validates every part; throws Error naming the offending parameter.
   void validate() const;
   /// Tangential acceleration used for acc/dec along the path (mm/s²).
