@@ -69,6 +69,7 @@ struct PlanOptions {
     if (feed_profile_option && feed_profile_option->count() > 0)
       p.machine.feed_profile = planner::parse_feed_profile(feed_profile);
     p.validate();
+    p.grinding.validate();
   }
 };
 

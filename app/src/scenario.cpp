@@ -621,6 +621,7 @@ Scenario scenario_for_part(const fs::path& part, const std::vector<std::string>&
     s.profiles.push_back(f);
   }
   s.params.validate();
+  s.params.grinding.validate();
   return s;
 }
 
@@ -732,6 +733,11 @@ Scenario load_scenario(const fs::path& file) {
     }
   }
   s.params.validate();
+  try {
+    s.params.grinding.validate();
+  } catch (const Error& e) {
+    throw Error(e.message(), {file.string()});
+  }
   return s;
 }
 
