@@ -4,6 +4,7 @@
 #include <glassgrind/geometry/vec.hpp>
 
 #include "parallel.hpp"
+#include "process_report.hpp"
 #include "samples_io.hpp"
 
 #include <fmt/format.h>
@@ -183,7 +184,8 @@ json params_json(const planner::PlanParams& p) {
             {"tangent_tolerance_rad", p.planner.tangent_tolerance_rad},
             {"pivot_min_turn_rad", p.planner.pivot_min_turn_rad},
             {"lead_in_mm", p.planner.lead_in_mm},
-            {"fallback_theta1_fraction", p.planner.fallback_theta1_fraction}}}};
+            {"fallback_theta1_fraction", p.planner.fallback_theta1_fraction}}},
+          {"grinding", detail::grinding_params_json(p)}};
 }
 
 template <class Enum, std::size_t N>
@@ -250,6 +252,16 @@ planner::PlanParams to_params(const Field& j) {
   p.planner.pivot_min_turn_rad = pl.at("pivot_min_turn_rad").number();
   p.planner.lead_in_mm = pl.at("lead_in_mm").number();
   p.planner.fallback_theta1_fraction = pl.at("fallback_theta1_fraction").number();
+  // written since the process model (schema version 2 reports without it: off)
+  if (j.has("grinding")) {
+    const Field g = j.at("grinding");
+    detail::read_grinding_params([&g](const char* key) { return g.at(key).number(); }, p.grinding);
+    try {
+      p.grinding.validate();
+    } catch (const Error& e) {
+      g.fail(e.message());
+    }
+  }
   // the pages divide by the period, scale by the wheel radius, ...: the same
   // ranges as the planner's
   try {
@@ -342,7 +354,10 @@ json corner_json(const planner::CornerRecord& c, const sim::CornerKinematics* k,
                        {"peak_jerk_y_mm_per_s3", k->peak_jerk_y_mm_per_s3}};
   }
   if (r) {
-    j["removal"] = {{"max_h_eq_mm", r->max_h_eq_mm},
+    // max_h_eq_mm: deprecated name of max_removed_area_per_path_mm, kept for
+    // schema version 2 (docs/report-schema.md)
+    j["removal"] = {{"max_removed_area_per_path_mm", r->max_h_eq_mm},
+                    {"max_h_eq_mm", r->max_h_eq_mm},
                     {"max_a_e_mm", r->max_a_e_mm},
                     {"min_tip_clearance_mm", num(r->min_tip_clearance_mm)},
                     {"tip_clearance_at_a_mm", r->tip_clearance_at_a_mm},
@@ -510,6 +525,11 @@ json run_json(const sim::RunResult& r) {
         {"violations_speed", count(sim::Quantity::speed)},
         {"violations_accel", count(sim::Quantity::accel)},
         {"violations_jerk", count(sim::Quantity::jerk)},
+        // *_h_eq_*: deprecated names of *_removed_area_per_path_*, kept
+        // for schema version 2 (docs/report-schema.md)
+        {"max_removed_area_per_path_mm", max_h},
+        {"mean_removed_area_per_path_on_edges_mm", h_n ? h_sum / static_cast<double>(h_n) : 0.0},
+        {"median_removed_area_per_path_on_edges_mm", median_h},
         {"max_h_eq_mm", max_h},
         {"mean_h_eq_on_edges_mm", h_n ? h_sum / static_cast<double>(h_n) : 0.0},
         {"median_h_eq_on_edges_mm", median_h},
@@ -559,6 +579,7 @@ json run_json(const sim::RunResult& r) {
     out["summary"]["median_contour_error_on_edges_mm"] = r.median_contour_error_on_edges_mm;
     out["summary"]["median_following_error_on_edges_mm"] = r.median_following_error_on_edges_mm;
   }
+  detail::add_process_json(r, out);
   return out;
 }
 
