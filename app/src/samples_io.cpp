@@ -57,6 +57,24 @@ const std::string_view samples_servo_header =
     "jx_fd_mm_per_s3,jy_fd_mm_per_s3,move,corner,phase,removed_area_mm2,h_eq_mm,q_w_mm2_per_s,"
     "volume_rate_mm3_per_s,a_e_mm,contact_arc_mm,tip_distance_mm,tip_clearance_mm,nearest_tip,overcut_mm,"
     "x_cmd_mm,y_cmd_mm,vx_act_mm_per_s,vy_act_mm_per_s,follow_x_mm,follow_y_mm,contour_error_mm";
+// the process columns follow the others (and the servo's) when the run has
+// the process model: derived from the rest and the parameters, so the reader
+// skips them and the pages compute them again (sim/process.hpp)
+const std::string_view samples_process_header =
+    "t_s,s_mm,x_mm,y_mm,speed_mm_per_s,vx_mm_per_s,vy_mm_per_s,ax_mm_per_s2,ay_mm_per_s2,"
+    "jx_mm_per_s3,jy_mm_per_s3,vx_fd_mm_per_s,vy_fd_mm_per_s,ax_fd_mm_per_s2,ay_fd_mm_per_s2,"
+    "jx_fd_mm_per_s3,jy_fd_mm_per_s3,move,corner,phase,removed_area_mm2,h_eq_mm,q_w_mm2_per_s,"
+    "volume_rate_mm3_per_s,a_e_mm,contact_arc_mm,tip_distance_mm,tip_clearance_mm,nearest_tip,overcut_mm,"
+    "v_w_mm_per_s,chip_thickness_eq_um,contact_length_mm,chip_thickness_max_um,specific_energy_j_per_mm3,"
+    "power_w,tangential_force_n,normal_force_n,chipping";
+const std::string_view samples_servo_process_header =
+    "t_s,s_mm,x_mm,y_mm,speed_mm_per_s,vx_mm_per_s,vy_mm_per_s,ax_mm_per_s2,ay_mm_per_s2,"
+    "jx_mm_per_s3,jy_mm_per_s3,vx_fd_mm_per_s,vy_fd_mm_per_s,ax_fd_mm_per_s2,ay_fd_mm_per_s2,"
+    "jx_fd_mm_per_s3,jy_fd_mm_per_s3,move,corner,phase,removed_area_mm2,h_eq_mm,q_w_mm2_per_s,"
+    "volume_rate_mm3_per_s,a_e_mm,contact_arc_mm,tip_distance_mm,tip_clearance_mm,nearest_tip,overcut_mm,"
+    "x_cmd_mm,y_cmd_mm,vx_act_mm_per_s,vy_act_mm_per_s,follow_x_mm,follow_y_mm,contour_error_mm,"
+    "v_w_mm_per_s,chip_thickness_eq_um,contact_length_mm,chip_thickness_max_um,specific_energy_j_per_mm3,"
+    "power_w,tangential_force_n,normal_force_n,chipping";
 const std::string_view deviation_header = "s_mm,x_mm,y_mm,undercut_mm,overcut_mm";
 
 namespace {
@@ -91,6 +109,10 @@ constexpr int servo_error_decimals = 9;
 /// Removal rates Q'w (mm²/s) and the volume rate (mm³/s): 1e-9, finer than
 /// the area's 1e-12 mm² over T_s = 1 ms.
 constexpr int rate_decimals = 9;
+/// Process quantities (µm, J/mm³, W, N): 6 decimals, 1e-6 of their unit, far
+/// finer than the specific-energy model they come from; derived columns,
+/// never read back (the reader recomputes them from the parameters).
+constexpr int process_decimals = 6;
 /// Time (s): T_s resolved to a thousandth (every regular sample time k T_s
 /// is then written exactly), and at least 1e-6 s.
 int time_decimals(double period_s) {
@@ -581,11 +603,15 @@ void read_samples_table(const TableSource& source, const SampleBounds& b, sim::R
     s.reserve(n);
     if (b.with_removal) r.metrics.reserve(n);
   }
-  // the servo columns follow the others when the run had a servo
+  // the servo columns follow the others when the run had a servo, and the
+  // process columns follow those when it had the process model
   std::size_t layout = 0;
   bool any_contour = false;
-  const std::initializer_list<TableLayout> layouts = {{samples_header, samples_columns},
-                                                      {samples_servo_header, samples_servo_columns}};
+  const std::initializer_list<TableLayout> layouts = {
+      {samples_header, samples_columns},
+      {samples_servo_header, samples_servo_columns},
+      {samples_process_header, samples_columns + samples_process_columns},
+      {samples_servo_process_header, samples_servo_columns + samples_process_columns}};
   const std::size_t rows = read_table(in, layouts, layout, [&](RowFields& f) {
     s.t_s.push_back(f.number());
     s.s_mm.push_back(f.number());
@@ -628,7 +654,11 @@ void read_samples_table(const TableSource& source, const SampleBounds& b, sim::R
                         : parse_integer(tip, sf, in.line_no(), f.column(), -1, b.n_convex - 1, "nearest_tip");
     m.overcut_mm = f.number();
     if (b.with_removal) r.metrics.push_back(m);
-    if (layout == 0) return;
+    const bool process_columns = layout >= 2;
+    if (layout == 0 || layout == 2) {
+      for (int k = 0; process_columns && k < samples_process_columns; ++k) (void)f.text();
+      return;
+    }
     s.x_cmd_mm.push_back(f.number());
     s.y_cmd_mm.push_back(f.number());
     s.vx_act_mm_per_s.push_back(f.number());
@@ -640,6 +670,7 @@ void read_samples_table(const TableSource& source, const SampleBounds& b, sim::R
     any_contour = any_contour || !ce.empty();
     s.contour_error_mm.push_back(ce.empty() ? std::numeric_limits<double>::quiet_NaN()
                                             : parse_number(ce, sf, in.line_no(), f.column()));
+    for (int k = 0; process_columns && k < samples_process_columns; ++k) (void)f.text();
   });
   check_rows(source, rows);
   if (!any_contour) s.contour_error_mm.clear();
@@ -674,7 +705,10 @@ void write_samples(const sim::RunResult& r, const SampleSelection& sel, TableWri
   const int td = time_decimals(period);
   const bool servo = s.has_servo();
   const bool contour = s.contour_error_mm.size() == s.size();
-  w.text(servo ? samples_servo_header : samples_header);
+  const sim::ProcessSeries ps = rm && r.path.params.grinding.enabled() ? sim::process_series(r) : sim::ProcessSeries{};
+  const bool with_process = ps.model && ps.cycles.size() == s.size();
+  w.text(servo ? (with_process ? samples_servo_process_header : samples_servo_header)
+               : (with_process ? samples_process_header : samples_header));
   w.end_row();
   const std::size_t n = s.size();
   // one field and the comma after it
@@ -736,6 +770,19 @@ void write_samples(const sim::RunResult& r, const SampleSelection& sel, TableWri
       num(s.follow_x_mm[i], servo_error_decimals);
       num(s.follow_y_mm[i], servo_error_decimals);
       if (contour) w.fixed(s.contour_error_mm[i], servo_error_decimals);
+    }
+    if (with_process) {
+      const process::CycleQuantities& q = ps.cycles[i];
+      w.comma();
+      num(q.v_w_mm_per_s, speed_decimals);
+      num(q.chip_thickness_eq_um, process_decimals);
+      num(q.contact_length_mm, length_decimals);
+      num(q.chip_thickness_max_um, process_decimals);
+      num(q.specific_energy_j_per_mm3, process_decimals);
+      num(q.power_w, process_decimals);
+      num(q.tangential_force_n, process_decimals);
+      num(q.normal_force_n, process_decimals);
+      w.integer(q.chipping ? 1 : 0);
     }
     w.end_row();
   }

@@ -5,6 +5,7 @@
 // back with the decompressed size bounded. Private to app/src (report.cpp);
 // the column precisions are documented in docs/report-schema.md.
 #include <glassgrind/app/report.hpp>
+#include <glassgrind/sim/process.hpp>
 
 #include <cstddef>
 #include <filesystem>
@@ -22,6 +23,12 @@ inline constexpr int samples_columns = 30;
 extern const std::string_view samples_servo_header;
 /// Fields in a samples row of a run with a servo.
 inline constexpr int samples_servo_columns = 37;
+/// The headers of a run with the process model (planner::PlanParams::grinding
+/// enabled): the above, then the process columns (sim/process.hpp).
+extern const std::string_view samples_process_header;
+extern const std::string_view samples_servo_process_header;
+/// Fields the process columns add to a row.
+inline constexpr int samples_process_columns = 9;
 /// The header line of deviation.csv.
 extern const std::string_view deviation_header;
 /// Fields in a deviation row.
