@@ -3,6 +3,7 @@
 #include "pages_common.hpp"
 
 #include <glassgrind/geometry/vec.hpp>
+#include <glassgrind/sim/process.hpp>
 
 #include <fmt/format.h>
 
@@ -75,7 +76,11 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
   page.set_title("Corner " + std::to_string(corner_id) + " under each strategy", sub);
   const Rect area = page.content_area();
   const int n = std::max<int>(1, static_cast<int>(cols.size()));
-  const double foot_h = 30.0;
+  // with the process model a second footer line ranks the strategies by chipping risk
+  const bool model = std::any_of(cols.begin(), cols.end(), [](const Column& c) {
+    return c.run->path.params.grinding.enabled() && !c.run->metrics.empty();
+  });
+  const double foot_h = model ? 56.0 : 30.0;
   const Rect grid{area.x, area.y, area.width, area.height - foot_h};
   if (cols.empty()) {
     Axes& ax = page.add_axes(grid);
@@ -101,7 +106,7 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
       head += fmt::format(" ({:+.2f} %)", 100.0 * (c.cycle_s / cols.front().cycle_s - 1.0));
     if (std::isfinite(c.overcut_mm)) head += ", tip overcut " + fixed(c.overcut_mm * um_per_mm, 1) + " µm";
     p[0]->set_title(head);
-    p[1]->set_title("h_{eq}, a_{e}");
+    p[1]->set_title("ΔA/|Δc|, a_{e}");
     p[2]->set_title("jerk, finite difference (range: analytic jerk)");
     if (k == 0) {
       p[0]->set_y_label("|c − Q| (mm)");
@@ -148,7 +153,7 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
       auto ae = metric(run, c.i0, c.i1, [](const removal::CycleMetrics& m) { return m.a_e_mm; });
       depth_r.include(h);
       depth_r.include(ae);
-      p[1]->plot(t, std::move(h), "h_{eq}", palette::blue).line_width = 1.8;
+      p[1]->plot(t, std::move(h), "ΔA/|Δc|", palette::blue).line_width = 1.8;
       p[1]->plot(t, std::move(ae), "a_{e}", palette::vermillion);
     }
     p[1]->add_hline({run.path.params.process.depth_mm, "d_{c}", palette::dark_grey, LineStyle::dashed});
@@ -205,7 +210,35 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
     foot += "      tip overcut of corner " + std::to_string(corner_id) + " (servo):";
     for (const Column& c : cols) foot += "   " + c.name + " " + fixed(c.overcut_mm * um_per_mm, 1) + " µm";
   }
-  page.add_text({area.x, area.y + area.height - foot_h + 6, area.width, foot_h}, foot, TextOptions{12.5});
+  page.add_text({area.x, area.y + area.height - foot_h + 6, area.width, 26.0}, foot, TextOptions{12.5});
+  if (model) {
+    // ranked by the cycles beyond a chipping threshold, then by the largest
+    // corner peak of F_n (every corner, not only the one shown)
+    struct Rank {
+      std::string name;
+      std::size_t chipping = 0;
+      double peak_n = 0.0, jump_n = 0.0;
+    };
+    std::vector<Rank> ranks;
+    for (const Column& c : cols) {
+      const sim::ProcessSeries ps = sim::process_series(*c.run);
+      const auto loads = sim::corner_loads(*c.run, ps);
+      const sim::ProcessSummary sum = sim::process_summary(*c.run, ps, loads);
+      Rank r{c.name, sum.chipping_cycles, 0.0, loads.empty() ? 0.0 : -std::numeric_limits<double>::infinity()};
+      for (const auto& l : loads) r.peak_n = std::max(r.peak_n, l.normal_force_n.peak), r.jump_n = std::max(r.jump_n, l.normal_force_n.jump);
+      ranks.push_back(r);
+    }
+    std::stable_sort(ranks.begin(), ranks.end(), [](const Rank& a, const Rank& b) {
+      return a.chipping != b.chipping ? a.chipping < b.chipping : a.peak_n < b.peak_n;
+    });
+    std::string line =
+        "chipping risk, least first (cycles beyond the threshold; largest corner peak of F_{n}; its largest jump over "
+        "the edges' steady F_{n}):";
+    for (std::size_t k = 0; k < ranks.size(); ++k)
+      line += fmt::format("   {}. {} {} cycles, {} N, {}{} N", k + 1, ranks[k].name, ranks[k].chipping,
+                          fixed(ranks[k].peak_n, 1), ranks[k].jump_n >= 0 ? "+" : "", fixed(ranks[k].jump_n, 1));
+    page.add_text({area.x, area.y + area.height - foot_h + 32, area.width, 26.0}, line, TextOptions{12.5});
+  }
   return page.render();
 }
 

@@ -3,6 +3,7 @@
 #include "pages_common.hpp"
 
 #include <glassgrind/geometry/vec.hpp>
+#include <glassgrind/sim/process.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -71,13 +72,15 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
   const Rect area = page.content_area();
   const double info_h = 30.0;
   const Rect grid{area.x, area.y + info_h, area.width, area.height - info_h};
-  Axes& dist = page.add_axes(Page::grid_cell(grid, 2, 2, 0, 0, 2, 1, panel_gap));
+  // with the process model the force at the corner takes the lower left
+  const bool model = run.path.params.grinding.enabled() && !run.metrics.empty();
+  Axes& dist = page.add_axes(Page::grid_cell(grid, 2, 2, 0, 0, model ? 1 : 2, 1, panel_gap));
   Axes& depth = page.add_axes(Page::grid_cell(grid, 2, 2, 0, 1, 1, 1, panel_gap));
   Axes& clear = page.add_axes(Page::grid_cell(grid, 2, 2, 1, 1, 1, 1, panel_gap));
   dist.set_title("|c − Q|: wheel centre to corner point Q");
   dist.set_x_label("time (s)");
   dist.set_y_label("|c − Q| (mm)");
-  depth.set_title("Grinding depth: h_{eq} and a_{e}");
+  depth.set_title("Grinding depth: ΔA/|Δc| and a_{e}");
   depth.set_x_label("time (s)");
   depth.set_y_label("depth (mm)");
   clear.set_title("Tip clearance |c − Q| − R_{T}, overcut");
@@ -85,6 +88,14 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
   clear.set_y_label("clearance, overcut (µm)");
   depth.set_legend(LegendPlacement::above);
   clear.set_legend(LegendPlacement::below);
+  Axes* force = nullptr;
+  if (model) {
+    force = &page.add_axes(Page::grid_cell(grid, 2, 2, 1, 0, 1, 1, panel_gap));
+    force->set_title("Grinding force at the corner (specific-energy model)");
+    force->set_x_label("time (s)");
+    force->set_y_label("force (N)");
+    force->set_legend(LegendPlacement::below);
+  }
 
   if (!exists) {
     page.add_text({area.x, area.y, area.width, info_h}, "no such corner", TextOptions{12.0, palette::dark_grey});
@@ -123,7 +134,9 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
     for (std::size_t i = i0; i < i1; ++i) dq_cmd.push_back((Vec2(smp.x_cmd_mm[i], smp.y_cmd_mm[i]) - c.q).norm());
 
   const Rgb col = corner_color(c.id);
-  for (Axes* ax : {&dist, &depth, &clear}) {
+  std::vector<Axes*> panels{&dist, &depth, &clear};
+  if (force) panels.push_back(force);
+  for (Axes* ax : panels) {
     ax->add_band({tm.t_a, tm.t_e, "", col, 0.10});
     ax->set_x_limits(t.empty() ? 0.0 : t.front(), t.empty() ? 1.0 : t.back());
   }
@@ -144,14 +157,14 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
     if (tm.names[k].empty() || i >= smp.size()) continue;
     const double di = (Vec2(smp.x_mm[i], smp.y_mm[i]) - c.q).norm();
     dist.add_point({smp.t_s[i], di, tm.names[k], palette::text, MarkerShape::circle, 7.0});
-    for (Axes* ax : {&depth, &clear})
-      ax->add_vline({smp.t_s[i], tm.names[k], palette::mid_grey, LineStyle::dotted, 1.0});
+    for (Axes* ax : panels)
+      if (ax != &dist) ax->add_vline({smp.t_s[i], tm.names[k], palette::mid_grey, LineStyle::dotted, 1.0});
   }
   dist.add_note("shaded: transition A–E, " + fixed(tm.t_e - tm.t_a, 3) + " s");
 
   if (!run.metrics.empty()) {
     Series& h = depth.plot(t, metric(run, i0, i1, [](const removal::CycleMetrics& m) { return m.h_eq_mm; }),
-                           "h_{eq}", palette::blue);
+                           "ΔA/|Δc|", palette::blue);
     h.line_width = 2.0;
     depth.plot(t, metric(run, i0, i1, [](const removal::CycleMetrics& m) { return m.a_e_mm; }), "a_{e}",
                palette::vermillion, LineStyle::solid);
@@ -184,6 +197,25 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index, co
         min_c = run.metrics[i].tip_clearance_mm, t_min = smp.t_s[i];
     if (std::isfinite(min_c))
       clear.add_note("min clearance A–E: " + fixed(min_c * um_per_mm, 2) + " µm at t = " + fixed(t_min, 3) + " s");
+  }
+  if (force) {
+    const sim::ProcessSeries ps = sim::process_series(run);
+    if (ps.cycles.size() == smp.size()) {
+      std::vector<double> f_n, f_t;
+      for (std::size_t i = i0; i < i1; ++i)
+        f_n.push_back(ps.cycles[i].normal_force_n), f_t.push_back(ps.cycles[i].tangential_force_n);
+      force->plot(t, std::move(f_n), "F_{n}", palette::vermillion).line_width = 2.0;
+      force->plot(t, std::move(f_t), "F_{t}", palette::blue);
+      const double threshold = run.path.params.grinding.chipping_normal_force_n;
+      if (threshold > 0) force->add_hline({threshold, "chipping threshold F_{n}", palette::dark_grey, LineStyle::dashed});
+      for (const sim::CornerLoad& l : sim::corner_loads(run, ps))
+        if (l.corner == static_cast<int>(corner_index))
+          force->add_note("A–E: peak F_{n} " + fixed(l.normal_force_n.peak, 1) + " N, " +
+                          (l.normal_force_n.jump >= 0 ? "+" : "") + fixed(l.normal_force_n.jump, 1) +
+                          " N over the edges' steady " + fixed(l.normal_force_n.steady, 1) + " N" +
+                          (l.chipping_cycles > 0 ? ", " + std::to_string(l.chipping_cycles) + " cycles beyond the threshold"
+                                                 : std::string()));
+    }
   }
   return page.render();
 }

@@ -63,7 +63,7 @@ Image render_depth_page(const sim::RunResult& run, const ReportOptions& options)
   const int rows = n_close > 0 ? 3 : 1;
 
   Axes& top = page.add_axes(Page::grid_cell(area, rows, 1, 0, 0, n_close > 0 ? 2 : 1, 1, panel_gap));
-  top.set_title("Equivalent depth h_{eq} = ΔA/|Δc| and radial depth of cut a_{e}; shaded: corner transitions");
+  top.set_title("Removed area per mm of centre path ΔA/|Δc| and radial depth of cut a_{e}; shaded: corner transitions");
   top.set_x_label("path length s (mm)");
   top.set_y_label("depth (mm)");
   if (ok) {
@@ -72,7 +72,7 @@ Image render_depth_page(const sim::RunResult& run, const ReportOptions& options)
     std::vector<double> both = h;
     both.insert(both.end(), a.begin(), a.end());
     const RobustRange r = robust_upper(both, depth_quantile, depth_headroom, depth_clip_factor, 1.2 * dc);
-    Series& hs = top.plot(smp.s_mm, std::move(h), "h_{eq}", palette::blue);
+    Series& hs = top.plot(smp.s_mm, std::move(h), "ΔA/|Δc|", palette::blue);
     hs.mark_clipped = true;
     Series& as = top.plot(smp.s_mm, std::move(a), "a_{e}", palette::vermillion);
     as.mark_clipped = true;
@@ -115,7 +115,7 @@ Image render_depth_page(const sim::RunResult& run, const ReportOptions& options)
       cu.include(h);
       cu.include(a);
       ax.add_band({tm.s_a - s_c, tm.s_e - s_c, "", corner_color(tm.id), 0.12});
-      Series& hs = ax.plot(x, std::move(h), "h_{eq}", palette::blue);
+      Series& hs = ax.plot(x, std::move(h), "ΔA/|Δc|", palette::blue);
       hs.line_width = 1.8;
       ax.plot(std::move(x), std::move(a), "a_{e}", palette::vermillion);
       for (std::size_t j = 0; j < tm.names.size(); ++j)

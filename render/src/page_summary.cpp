@@ -3,6 +3,7 @@
 #include "pages_common.hpp"
 
 #include <glassgrind/geometry/vec.hpp>
+#include <glassgrind/sim/process.hpp>
 
 #include <fmt/format.h>
 
@@ -100,17 +101,29 @@ Image render_summary_page(const sim::RunResult& run, const ReportOptions& option
   if (i_max_h < smp.corner.size() && smp.corner[i_max_h] >= 0 &&
       static_cast<std::size_t>(smp.corner[i_max_h]) < run.path.corners.size())
     where = " (corner " + std::to_string(run.path.corners[static_cast<std::size_t>(smp.corner[i_max_h])].id) + ")";
-  row("max h_{eq}", removal ? fixed(max_h, 4) + " mm at s = " + fixed(s_max_h, 1) + " mm" + where : "no removal");
+  row("max ΔA/|Δc|", removal ? fixed(max_h, 4) + " mm at s = " + fixed(s_max_h, 1) + " mm" + where : "no removal");
   row("max a_{e}", removal ? fixed(max_ae, 4) + " mm" : "no removal");
-  // The same maxima along the contour itself (lead-in and lead-out left out).
+  // The same maxima along the contour itself: a cycle counts only if neither
+  // end lies in the lead-in or lead-out (the plunge's last cycle ends at the
+  // start point, in the first "leave" sample), as report.json counts them.
   double pass_h = nan, pass_ae = nan;
   for (std::size_t i = 0; i < run.metrics.size() && i < smp.phase.size(); ++i) {
-    if (smp.phase[i] == planner::Phase::lead_in || smp.phase[i] == planner::Phase::lead_out) continue;
+    if (!sim::is_pass_cycle(smp, i)) continue;
     const double h = run.metrics[i].h_eq_mm, a = run.metrics[i].a_e_mm;
     if (std::isfinite(h) && !(h <= pass_h)) pass_h = h;
     if (std::isfinite(a) && !(a <= pass_ae)) pass_ae = a;
   }
-  row("max h_{eq}, a_{e} without lead-in/out", removal ? fixed(pass_h, 4) + ", " + fixed(pass_ae, 4) + " mm" : "no removal");
+  row("max ΔA/|Δc|, a_{e} without lead-in/out", removal ? fixed(pass_h, 4) + ", " + fixed(pass_ae, 4) + " mm" : "no removal");
+  if (removal && run.path.params.grinding.enabled()) {
+    const sim::ProcessSeries ps = sim::process_series(run);
+    const sim::ProcessSummary sum = sim::process_summary(run, ps, sim::corner_loads(run, ps));
+    row("peak power P (median on edges)", fixed(sum.max_power_w, 0) + " W (" + fixed(sum.median_power_on_edges_w, 0) + " W)");
+    row("peak F_{n}, F_{t} (median on edges)", fixed(sum.max_normal_force_n, 1) + ", " + fixed(sum.max_tangential_force_n, 1) +
+                                                   " N (" + fixed(sum.median_normal_force_on_edges_n, 1) + ", " +
+                                                   fixed(sum.median_tangential_force_on_edges_n, 1) + " N)");
+    if (run.path.params.grinding.has_chipping_threshold())
+      row("chipping risk", fmt::format("{} cycles at {} corners beyond the threshold", sum.chipping_cycles, sum.chipping_corners));
+  }
   row("max overcut / undercut",
       removal ? sig(run.shape.max_overcut_mm * um_per_mm, 3) + " / " + sig(run.shape.max_undercut_mm * um_per_mm, 3) + " µm"
               : "no removal");
@@ -137,7 +150,8 @@ Image render_summary_page(const sim::RunResult& run, const ReportOptions& option
                         TableCell{e.pass ? "PASS" : "FAIL", e.pass ? palette::bluish_green : palette::vermillion, true}});
   if (exp.rows.empty()) exp.rows.push_back({TableCell{"none given", palette::mid_grey}});
 
-  const double top_h = 400.0;
+  // room for every key row (the process model adds three)
+  const double top_h = std::max(400.0, 76.0 + 23.0 * static_cast<double>(keys.rows.size()));
   const Rect top{area.x, area.y + verdict_h, area.width, top_h};
   page.add_table(Page::grid_cell(top, 1, 2, 0, 0, 1, 1, 30.0), std::move(keys));
   page.add_table(Page::grid_cell(top, 1, 2, 0, 1, 1, 1, 30.0), std::move(exp));
@@ -146,7 +160,7 @@ Image render_summary_page(const sim::RunResult& run, const ReportOptions& option
   Table ct;
   ct.title = "Corners";
   ct.header = {"#", "joint", "type", "strategy", "φ (°)", "θ_{1} (°)", "R (mm)", "r (mm)", "v_{trans} (mm/min)",
-               "A–E (s)", "min clear. (µm)", "max h_{eq} (mm)", "stock ≤ 2 mm (mm²)", "angle err. (°)", "note"};
+               "A–E (s)", "min clear. (µm)", "max ΔA/|Δc| (mm)", "stock ≤ 2 mm (mm²)", "angle err. (°)", "note"};
   ct.align = {HAlign::right, HAlign::left, HAlign::left, HAlign::left};
   ct.align.resize(ct.header.size(), HAlign::right);
   ct.align.back() = HAlign::left;

@@ -36,6 +36,7 @@ std::string_view to_string(PageKind kind) {
     case PageKind::corners: return "corners";
     case PageKind::kinematics: return "kinematics";
     case PageKind::servo: return "servo";
+    case PageKind::process: return "process";
     case PageKind::depth: return "depth";
     case PageKind::radii: return "radii";
     case PageKind::deviation: return "deviation";
@@ -47,14 +48,14 @@ std::string_view to_string(PageKind kind) {
 PageKind parse_page_kind(std::string_view text, SourceLocation where) {
   for (PageKind k : all_page_kinds())
     if (to_string(k) == text) return k;
-  throw Error(fmt::format("unknown report page '{}' (expected path, corners, kinematics, servo, depth, radii, "
+  throw Error(fmt::format("unknown report page '{}' (expected path, corners, kinematics, servo, process, depth, radii, "
                           "deviation or summary)",
                           text),
               std::move(where));
 }
 
 std::vector<PageKind> all_page_kinds() {
-  return {PageKind::path,  PageKind::corners, PageKind::kinematics, PageKind::servo,
+  return {PageKind::path,  PageKind::corners, PageKind::kinematics, PageKind::servo,     PageKind::process,
           PageKind::depth, PageKind::radii,   PageKind::deviation,  PageKind::summary};
 }
 
@@ -156,7 +157,8 @@ std::size_t draw_pages(const sim::RunResult& run, const ReportOptions& options,
         jobs.push_back({k, ci, first, corner_page_file_name(run.path.corners[ci].id)});
         first = false;
       }
-    } else if (k != PageKind::servo || run.samples.has_servo()) {
+    } else if ((k != PageKind::servo || run.samples.has_servo()) &&
+               (k != PageKind::process || (run.path.params.grinding.enabled() && !run.metrics.empty()))) {
       jobs.push_back({k, 0, true, page_file_name(k)});
     }
   }
@@ -170,6 +172,7 @@ std::size_t draw_pages(const sim::RunResult& run, const ReportOptions& options,
       case PageKind::corners: img = render_corner_page(run, job.corner, options); break;
       case PageKind::kinematics: img = render_kinematics_page(run, options); break;
       case PageKind::servo: img = render_servo_page(run, options); break;
+      case PageKind::process: img = render_process_page(run, options); break;
       case PageKind::depth: img = render_depth_page(run, options); break;
       case PageKind::radii: img = render_radii_page(run, options); break;
       case PageKind::deviation: img = render_deviation_page(run, options); break;

@@ -18,9 +18,10 @@ namespace glassgrind::render {
 /// The pages of a report. corners stands for one corner-NN.png per convex
 /// corner with a transition; compare.png needs several runs and has its own
 /// function (write_compare_page). servo is drawn only for a run with a servo
-/// (sim::Samples::has_servo()), and skipped otherwise.
-enum class PageKind { path, corners, kinematics, servo, depth, radii, deviation, summary };
-/// "path", "corners", "kinematics", "servo", "depth", "radii", "deviation", "summary".
+/// (sim::Samples::has_servo()), and skipped otherwise; process only for a run
+/// with the process model (a wheel speed, planner::PlanParams::grinding).
+enum class PageKind { path, corners, kinematics, servo, process, depth, radii, deviation, summary };
+/// "path", "corners", "kinematics", "servo", "process", "depth", "radii", "deviation", "summary".
 std::string_view to_string(PageKind kind);
 /// Parses the names of to_string; throws glassgrind::Error otherwise.
 PageKind parse_page_kind(std::string_view text, SourceLocation where = {});
@@ -87,6 +88,12 @@ Image render_corner_page(const sim::RunResult& run, std::size_t corner_index,
 /// numbered, and the contour error over each transition with its tip
 /// overcut. A run without a servo gives a "no servo" page.
 Image render_servo_page(const sim::RunResult& run, const ReportOptions& options);
+/// process.png: the specific removal rate Q'w, the equivalent chip thickness
+/// h_eq (µm), the forces F_n and F_t and the power P against path length,
+/// corners shaded, the chipping thresholds dashed and the cycles beyond them
+/// marked (sim/process.hpp). A run without the model gives a "no process
+/// model" page.
+Image render_process_page(const sim::RunResult& run, const ReportOptions& options);
 /// kinematics.png: X and Y displacement, velocity, acceleration (analytic)
 /// and finite-difference jerk over time with the machine limits dashed and
 /// the corners shaded (the paper's Fig 11).
