@@ -68,7 +68,8 @@ def polygon_ngc(title, pts):
     return "\n".join(lines + ["M2", "%"]) + "\n"
 
 
-def header(name, description, program, strategies=("four-arc",), vmax=3600.0, ax=AX, ay=AY, extra=""):
+def header(name, description, program, strategies=("four-arc",), vmax=3600.0, ax=AX, ay=AY, extra="",
+           wheel_extra="", process_extra=""):
     strat = ", ".join(f'"{s}"' for s in strategies)
     return f'''# Written by scenarios/derive.py: the expectations follow from closed forms
 # (see the comments); edit derive.py and run it again rather than this file.
@@ -80,11 +81,11 @@ program = "{program}"
 
 [wheel]
 radius_mm = {RT}
-
+{wheel_extra}
 [process]
 depth_mm = {DC}
 glass_thickness_mm = 12.0
-
+{process_extra}
 [machine]
 v_max_mm_per_min = {vmax}
 accel_x_mm_per_s2 = {ax}
@@ -385,6 +386,7 @@ increasing = ["pivot", "extend", "four-arc"]
     write("rectangle-dxf", t, {"rectangle.dxf": dxf_lines([(0, 0), (w, 0), (w, h), (0, h)])})
 
     servo_scenarios()
+    process_scenarios()
 
 
 def servo_table(kv, vff=0.0):
@@ -453,6 +455,95 @@ def servo_scenarios():
     for strat in ("four-arc", "pivot", "extend"):
         t += f'"runs.{strat}.summary.max_tip_overcut_mm" = {{ max = {(v * 1e-3) ** 2 / (8 * RT)!r} }}\n'
     write("curtain-wall-servo-feedforward", t, {})
+
+
+def process_scenarios():
+    """The grinding-process quantities (issue 18), re-derived here from their
+    definitions (Malkin & Guo; Rowe; docs/process.md): on a straight edge in a
+    steady cut the specific removal rate is Q'w = a_e v_w with a_e = d_c and
+    v_w = v; h_eq = Q'w / v_s; l_g = sqrt(a_e d_s); P = u Q'w b (J/mm^3 times
+    mm^3/s is W); F_t = P / v_s; F_n = (F_n / F_t) F_t. On an arc the contact
+    point moves over the work at v rho / (rho + R_T) (convex, the centre path
+    has radius rho + R_T) or v rho / (rho - R_T) (concave)."""
+    v, vs, b, u, ratio = VMAX, 30.0, 12.0, 40.0, 2.0
+    wheel = f"speed_m_per_s = {vs}\n"
+    proc = f"specific_energy_j_per_mm3 = {u}\nforce_ratio = {ratio}\n"
+    q_w = DC * v                        # mm^2/s
+    h_eq_um = q_w / (vs * 1e3) * 1e3    # mm^2/s over mm/s, in um
+    l_g = math.sqrt(DC * 2 * RT)
+    power = u * q_w * b                 # W
+    f_t = power / vs                    # N
+    t = header("process-straight-edge",
+               "the rectangle at v = 60 mm/s, v_s = 30 m/s, u = 40 J/mm^3, F_n/F_t = 2: the process closed forms",
+               "../rectangle/rectangle.ngc", wheel_extra=wheel, process_extra=proc)
+    t += f"# Q'w = a_e v = {q_w:g} mm^2/s, h_eq = Q'w / v_s = {h_eq_um:g} um, l_g = sqrt(a_e d_s) = {l_g:.4f} mm,\n"
+    t += f"# P = u Q'w b = {power:g} W, F_t = P / v_s = {f_t:g} N, F_n = {ratio:g} F_t = {ratio * f_t:g} N (each to 0.5 %)\n"
+    for key, val in (("median_v_w_on_edges_mm_per_s", v), ("median_q_w_on_edges_mm2_per_s", q_w),
+                     ("median_chip_thickness_eq_on_edges_um", h_eq_um),
+                     ("median_contact_length_on_edges_mm", l_g), ("median_power_on_edges_w", power),
+                     ("median_tangential_force_on_edges_n", f_t),
+                     ("median_normal_force_on_edges_n", ratio * f_t)):
+        t += f'"runs.four-arc.summary.{key}" = {{ value = {val!r}, rel = 0.005 }}\n'
+    write("process-straight-edge", t, {})
+
+    # convex: the 600 mm disc, rho = 300 mm
+    rho = 300.0
+    t = header("process-convex-arc", "the 600 mm disc: the contact point moves at v rho / (rho + R_T)",
+               "../circle/circle.ngc", wheel_extra=wheel, process_extra=proc)
+    t += f"# v rho / (rho + R_T) = {v * rho / (rho + RT):g} mm/s with rho = {rho:g} mm, against v = {v:g} mm/s of the centre\n"
+    t += f'"runs.four-arc.summary.median_v_w_on_edges_mm_per_s" = {{ value = {v * rho / (rho + RT)!r}, rel = 1e-4 }}\n'
+    # Q'w = the stock ring's area rate: d_c (rho + d_c/2) / (rho + R_T) per mm of centre path
+    t += f'"runs.four-arc.summary.median_q_w_on_edges_mm2_per_s" = {{ value = {v * DC * (rho + DC / 2) / (rho + RT)!r}, rel = 1e-3 }}\n'
+    write("process-convex-arc", t, {})
+
+    # concave: a square of 800 mm chords whose four sides are concave arcs of
+    # radius 700 mm (sagitta 125.5 mm); the sides take all the edge length
+    rho = 700.0
+    half = 400.0
+    sag_centre = math.sqrt(rho ** 2 - half ** 2)  # centre distance from the chord
+    sides = [((-half, -half), (half, -half), (half, -half - sag_centre)),
+             ((half, -half), (half, half), (half + sag_centre, half)),
+             ((half, half), (-half, half), (-half, half + sag_centre)),
+             ((-half, half), (-half, -half), (-half - sag_centre, -half))]
+    # the tips: each side leaves its chord at asin(half / rho) into the part
+    phi = (90.0 - 2 * math.degrees(math.asin(half / rho))) / 2
+    lines = ["%", "(four concave sides of radius 700 mm on 800 mm chords)", "G21 G90 G17 G40", "F3600",
+             f"G0 X{fmt(-half)} Y{fmt(-half)}"]
+    # the wheel centre turns away from the centres of the arcs:
+    # the centre path has radius rho - R_T; the sides are clockwise about their centres
+    pts = [(-half, -half), (half, -half), (half, half), (-half, half)]
+    centres = [(0.0, -half - sag_centre), (half + sag_centre, 0.0), (0.0, half + sag_centre), (-half - sag_centre, 0.0)]
+    for k in range(4):
+        a, e, c = pts[k], pts[(k + 1) % 4], centres[k]
+        lines.append(f"G2 X{fmt(e[0])} Y{fmt(e[1])} I{fmt(c[0] - a[0])} J{fmt(c[1] - a[1])}")
+    lines += ["M2", "%"]
+    t = header("process-concave-arc", f"four concave R700 sides (tips phi = {phi:.3f} deg): v_w = v rho / (rho - R_T)",
+               "concave.ngc", wheel_extra=wheel, process_extra=proc)
+    t += f"# v rho / (rho - R_T) = {v * rho / (rho - RT):g} mm/s with rho = {rho:g} mm, against v = {v:g} mm/s of the centre\n"
+    t += f'"runs.four-arc.summary.median_v_w_on_edges_mm_per_s" = {{ value = {v * rho / (rho - RT)!r}, rel = 1e-4 }}\n'
+    # the removed area per mm of centre path: d_c rho / (rho - R_T) less the ring's curvature term
+    t += f'"runs.four-arc.summary.median_q_w_on_edges_mm2_per_s" = {{ value = {v * DC * (rho - DC / 2) / (rho - RT)!r}, rel = 1e-3 }}\n'
+    t += '"runs.four-arc.summary.convex_corners" = { value = 4, abs = 0.5 }\n'
+    write("process-concave-arc", t, {"concave.ngc": "\n".join(lines) + "\n"})
+
+    # the curtain wall with the model on and a chipping threshold of 300 N
+    # (the edges' F_n is 249.6 N on the lines): the per-corner load figures
+    t = header("curtain-wall-process",
+               "the curtain wall with the process model: per-corner normal force and its jump, three strategies",
+               "../curtain-wall/panel.ngc", ("four-arc", "pivot", "extend"), wheel_extra=wheel,
+               process_extra=proc + "chipping_normal_force_n = 300.0\n")
+    # the concave R700 side arcs are 53 % of the edge length, so the median on
+    # the edges is theirs: F_n = ratio u b Q'w / v_s with Q'w = v d_c (rho - d_c/2) / (rho - R_T)
+    rho = 700.0
+    f_n_arc = ratio * u * b * v * DC * (rho - DC / 2) / (rho - RT) / vs
+    t += f"# F_n on the concave R700 arcs: {f_n_arc:.2f} N (on the 1300 mm lines {ratio * f_t:g} N)\n"
+    for strat in ("four-arc", "pivot", "extend"):
+        t += f'"runs.{strat}.summary.median_normal_force_on_edges_n" = {{ value = {f_n_arc!r}, rel = 0.005 }}\n'
+        # the finding: no corner loads the wheel beyond the adjacent edges' steady F_n
+        # (the wheel leaves the incoming edge's stock before A and re-engages the outgoing edge)
+        t += f'"runs.{strat}.summary.max_corner_normal_force_jump_n" = {{ max = 0.0 }}\n'
+        t += f'"runs.{strat}.summary.chipping_cycles" = {{ max = 0 }}\n'
+    write("curtain-wall-process", t, {})
 
 
 def path_length_four_arc_rectangle(w, h, c):
