@@ -231,13 +231,11 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
     std::stable_sort(ranks.begin(), ranks.end(), [](const Rank& a, const Rank& b) {
       return a.chipping != b.chipping ? a.chipping < b.chipping : a.peak_n < b.peak_n;
     });
-    std::string line =
-        "chipping risk, least first (cycles beyond the threshold; largest corner peak of F_{n}; its largest jump over "
-        "the edges' steady F_{n}):";
+    std::string line = "chipping risk, least first (cycles beyond the threshold, then the largest corner peak):";
     for (std::size_t k = 0; k < ranks.size(); ++k)
-      line += fmt::format("   {}. {} {} cycles, {} N, {}{} N", k + 1, ranks[k].name, ranks[k].chipping,
+      line += fmt::format("   {}. {}: {} cycles, peak F_{{n}} {} N, jump {}{} N", k + 1, ranks[k].name, ranks[k].chipping,
                           fixed(ranks[k].peak_n, 1), ranks[k].jump_n >= 0 ? "+" : "", fixed(ranks[k].jump_n, 1));
-    page.add_text({area.x, area.y + area.height - foot_h + 32, area.width, 26.0}, line, TextOptions{12.5});
+    page.add_text({area.x, area.y + area.height - foot_h + 32, area.width, 26.0}, line, TextOptions{11.0});
   }
   return page.render();
 }
