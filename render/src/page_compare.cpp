@@ -80,7 +80,7 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
   const bool model = std::any_of(cols.begin(), cols.end(), [](const Column& c) {
     return c.run->path.params.grinding.enabled() && !c.run->metrics.empty();
   });
-  const double foot_h = model ? 56.0 : 30.0;
+  const double foot_h = model ? 82.0 : 30.0;
   const Rect grid{area.x, area.y, area.width, area.height - foot_h};
   if (cols.empty()) {
     Axes& ax = page.add_axes(grid);
@@ -231,11 +231,16 @@ Image render_compare_page(const std::vector<StrategyRun>& runs, const ReportOpti
     std::stable_sort(ranks.begin(), ranks.end(), [](const Rank& a, const Rank& b) {
       return a.chipping != b.chipping ? a.chipping < b.chipping : a.peak_n < b.peak_n;
     });
-    std::string line = "chipping risk, least first (cycles beyond the threshold, then the largest corner peak):";
+    std::string line;
     for (std::size_t k = 0; k < ranks.size(); ++k)
-      line += fmt::format("   {}. {}: {} cycles, peak F_{{n}} {} N, jump {}{} N", k + 1, ranks[k].name, ranks[k].chipping,
-                          fixed(ranks[k].peak_n, 1), ranks[k].jump_n >= 0 ? "+" : "", fixed(ranks[k].jump_n, 1));
-    page.add_text({area.x, area.y + area.height - foot_h + 32, area.width, 26.0}, line, TextOptions{11.0});
+      line += fmt::format("{}{}. {}: {} cycles, peak F_{{n}} {} N, jump {}{} N", k ? "      " : "", k + 1, ranks[k].name,
+                          ranks[k].chipping, fixed(ranks[k].peak_n, 1), ranks[k].jump_n >= 0 ? "+" : "",
+                          fixed(ranks[k].jump_n, 1));
+    page.add_text({area.x, area.y + area.height - foot_h + 32, area.width, 24.0},
+                  "chipping risk, least first: cycles beyond the threshold, then the largest corner peak of F_{n}; "
+                  "jump: over the adjacent edges' steady F_{n}",
+                  TextOptions{11.5});
+    page.add_text({area.x, area.y + area.height - foot_h + 56, area.width, 24.0}, line, TextOptions{11.5});
   }
   return page.render();
 }

@@ -390,7 +390,7 @@ TEST_CASE("bad scenario files: each refused with its message at scenario.toml:li
       sim_case("a missing parameter section takes the defaults", edited("[wheel]\nradius_mm = 75.0\n", ""), {}, 0),
       sim_case("an empty scenario file", "", {"scenario.toml:1:1: missing section [part]"}),
       sim_case("an unknown key", edited("radius_mm = 75.0", "radius = 75.0"),
-               {"scenario.toml:5:1: unknown key 'wheel.radius' (expected one of: radius_mm)"}),
+               {"scenario.toml:5:1: unknown key 'wheel.radius' (expected one of: radius_mm, rpm, speed_m_per_s)"}),
       sim_case("an unknown section", scenario + "[wheels]\nradius_mm = 75.0\n",
                {"scenario.toml:16:2: unknown key 'wheels'"}),
       sim_case("a wrong type", edited("radius_mm = 75.0", "radius_mm = \"75\""),

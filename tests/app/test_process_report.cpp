@@ -94,12 +94,18 @@ TEST_CASE("a process run's report gives the straight edge's closed forms and eac
   for (const auto& [id, c] : run["corners"].items()) {
     REQUIRE(c.contains("process"));
     const json& f = c["process"]["normal_force_n"];
-    CHECK(f["jump"].get<double>() == Approx(f["peak"].get<double>() - f["at_a"].get<double>()));
+    CHECK(f["jump"].get<double>() == Approx(f["peak"].get<double>() - f["steady_edges"].get<double>()));
     CHECK(f["peak"].get<double>() >= f["at_a"].get<double>());
+    // the edges' steady load is the straight edge's closed form
+    CHECK(f["steady_edges"].get<double>() == Approx(249.6).epsilon(0.005));
   }
-  // the pivot grinds the raw tip stock at v_max: its corners load the wheel above the edges
-  const json& pivot = r.result.report["runs"]["pivot"];
-  CHECK(pivot["summary"]["max_corner_normal_force_n"].get<double>() > 249.6);
+  // the wheel leaves the incoming edge's stock before A and re-engages the
+  // outgoing edge: no corner loads it beyond the edges, under either strategy
+  for (const char* strategy : {"four-arc", "pivot"}) {
+    const json& sum = r.result.report["runs"][strategy]["summary"];
+    CHECK(sum["max_corner_normal_force_jump_n"].get<double>() < 0.0);
+    CHECK(sum["max_corner_normal_force_n"].get<double>() > 0.9 * 249.6);
+  }
   CHECK(fs::exists(r.out / "process.png"));
 }
 

@@ -130,7 +130,7 @@ TEST_CASE("report page names and options are checked", "[render][report]") {
   for (PageKind k : all_page_kinds()) CHECK(parse_page_kind(to_string(k)) == k);
   REQUIRE_THROWS_WITH(parse_page_kind("jerk", {"scenario.toml", 3, 9}),
                       "scenario.toml:3:9: unknown report page 'jerk' (expected path, corners, kinematics, servo, "
-                      "depth, radii, deviation or summary)");
+                      "process, depth, radii, deviation or summary)");
   ReportOptions o;
   o.pixel_scale = 0.0;
   REQUIRE_THROWS_WITH(o.validate(), "report pixel_scale must lie in [0.25, 4], got 0");
