@@ -11,6 +11,9 @@ packages=(
   # LinuxCNC's rs274 G-code interpreter: a test oracle only (tests/planner/
   # test_gcode_oracle.cpp compares the reader with it), never linked
   linuxcnc-uspace
+  # the browser check of report.html (tests/browser/): headless Chromium
+  # driven by Selenium, screenshots read with Pillow
+  chromium chromium-driver python3-selenium python3-pil
 )
 missing=()
 for p in "${packages[@]}"; do

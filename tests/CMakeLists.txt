@@ -35,6 +35,9 @@ foreach(f ${scenario_files})
   set_tests_properties(scenario.${name} PROPERTIES LABELS scenario)
 endforeach()
 
+# report.html in headless Chromium (label "browser").
+add_subdirectory(browser)
+
 # The app tests also run the glassgrind binary itself.
 if(TARGET test_app)
   target_compile_definitions(test_app PRIVATE GLASSGRIND_BINARY="$<TARGET_FILE:glassgrind>")

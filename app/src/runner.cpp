@@ -8,6 +8,7 @@
 // while the pages are drawn; report.json goes last, with what the tables
 // turned out to hold.
 #include <glassgrind/app/files.hpp>
+#include <glassgrind/app/report_html.hpp>
 #include <glassgrind/app/runner.hpp>
 #include <glassgrind/planner/dxf.hpp>
 #include <glassgrind/planner/gcode.hpp>
@@ -29,7 +30,6 @@
 #include <mutex>
 #include <optional>
 #include <sys/resource.h>
-#include <regex>
 
 namespace glassgrind::app {
 
@@ -335,14 +335,8 @@ namespace {
 
 std::vector<render::Expectation> to_render(const std::vector<CheckRow>& rows) {
   std::vector<render::Expectation> out;
-  for (const auto& r : rows) {
-    render::Expectation e;
-    e.name = r.metric;
-    e.value = std::strtod(r.actual.c_str(), nullptr);
-    e.expected = r.expected;
-    e.pass = r.pass;
-    out.push_back(e);
-  }
+  // built in place: GCC 12 sees a copied local as maybe-uninitialized under -O3
+  for (const auto& r : rows) out.push_back({r.metric, std::strtod(r.actual.c_str(), nullptr), r.expected, r.pass});
   return out;
 }
 
@@ -437,6 +431,7 @@ void write_report(const ScenarioResult& result, const fs::path& dir, bool pages,
   doc["expectations"] = rows;
   for (std::size_t i = 0; i < n; ++i)
     doc["runs"][result.runs[i].name]["files"] = files_json(tables[i].samples, tables[i].deviation, samples);
+  write_report_html(doc, out, out);
   write_file_atomic(out / "report.json", doc.dump(2) + "\n");
   staged.commit();
 }
@@ -453,13 +448,15 @@ bool is_report_folder(const fs::path& dir) {
 FolderKind report_folder_kind() { return {"glassgrind report folder", is_report_folder}; }
 
 namespace {
-/// A folder holding only pages that render writes.
+/// A folder holding only pages that render writes (and its report.html).
 bool is_pages_folder(const fs::path& dir) {
-  static const std::regex page_name(R"((path|kinematics|depth|radii|deviation|summary|compare|servo|corner-\d+)\.png)");
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (!e.is_regular_file(ec) || e.is_symlink(ec) || !std::regex_match(e.path().filename().string(), page_name))
-      return false;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const bool own = is_page_file_name(name) ||
+                     (name == render::report_html_file_name && file_starts_with_marker(e.path(), render::report_html_marker));
+    if (!e.is_regular_file(ec) || e.is_symlink(ec) || !own) return false;
+  }
   return !ec;
 }
 }  // namespace
@@ -502,6 +499,9 @@ std::vector<std::string> render_report_dir(const fs::path& report_dir, const fs:
         sr, page_options(rep.json.value("scenario", std::string()), rows_of(rep.json), true)));
   }
   render::write_pages(pages, out_dir);
+  std::vector<std::string> redrawn;
+  for (const auto& p : pages) redrawn.push_back(p.file_name);
+  write_report_html(rep.json, out_dir, report_dir, redrawn);
   return notes;
 }
 

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <mutex>
+#include <set>
 
 namespace glassgrind::render::detail {
 namespace {
@@ -63,7 +65,25 @@ double sym_width(Sym s) {
   return 0.0;
 }
 
-// Decodes one UTF-8 code point at s[i], advancing i; invalid bytes give '?'.
+/// Stands for an invalid UTF-8 byte in the record of unsupported code points.
+constexpr char32_t invalid_utf8 = 0xFFFD;
+
+/// The code points text met but could not draw (see take_unsupported_code_points).
+struct UnsupportedRecord {
+  std::mutex mutex;
+  std::set<char32_t> seen;
+};
+UnsupportedRecord& unsupported_record() {
+  static UnsupportedRecord r;
+  return r;
+}
+void record_unsupported(char32_t cp) {
+  UnsupportedRecord& r = unsupported_record();
+  const std::lock_guard lock(r.mutex);
+  r.seen.insert(cp);
+}
+
+// Decodes one UTF-8 code point at s[i], advancing i; invalid bytes give invalid_utf8.
 char32_t next_code_point(std::string_view s, std::size_t& i) {
   const auto b0 = static_cast<unsigned char>(s[i]);
   auto cont = [&](std::size_t k) -> unsigned {
@@ -74,27 +94,30 @@ char32_t next_code_point(std::string_view s, std::size_t& i) {
   if (b0 < 0x80) { ++i; return b0; }
   if ((b0 & 0xE0) == 0xC0) {
     const unsigned c1 = cont(1);
-    if (c1 > 0x3F) { ++i; return U'?'; }
+    if (c1 > 0x3F) { ++i; return invalid_utf8; }
     i += 2;
     return ((b0 & 0x1F) << 6) | c1;
   }
   if ((b0 & 0xF0) == 0xE0) {
     const unsigned c1 = cont(1), c2 = cont(2);
-    if (c1 > 0x3F || c2 > 0x3F) { ++i; return U'?'; }
+    if (c1 > 0x3F || c2 > 0x3F) { ++i; return invalid_utf8; }
     i += 3;
     return ((b0 & 0x0F) << 12) | (c1 << 6) | c2;
   }
   if ((b0 & 0xF8) == 0xF0) {
     const unsigned c1 = cont(1), c2 = cont(2), c3 = cont(3);
-    if (c1 > 0x3F || c2 > 0x3F || c3 > 0x3F) { ++i; return U'?'; }
+    if (c1 > 0x3F || c2 > 0x3F || c3 > 0x3F) { ++i; return invalid_utf8; }
     i += 4;
     return ((b0 & 0x07) << 18) | (c1 << 12) | (c2 << 6) | c3;
   }
   ++i;
-  return U'?';
+  return invalid_utf8;
 }
 
-std::vector<Run> parse_rich(std::string_view s) {
+/// Parses text into runs; a code point it cannot draw becomes '?' and, with
+/// record, goes into the record of unsupported code points; unsupported
+/// collects them too when given.
+std::vector<Run> parse_rich(std::string_view s, bool record = true, std::vector<char32_t>* unsupported = nullptr) {
   std::vector<Run> runs;
   auto put_char = [&](char c, int level) {
     if (runs.empty() || runs.back().sym != Sym::none || runs.back().level != level)
@@ -138,10 +161,17 @@ std::vector<Run> parse_rich(std::string_view s) {
       case U'²': put_char('2', 1); break;
       case U'³': put_char('3', 1); break;
       case U'¹': put_char('1', 1); break;
+      case U'…': for (int k = 0; k < 3; ++k) put_char('.', level); break;
       case U'\t': put_char(' ', level); break;
       default:
-        if (cp >= U'₀' && cp <= U'₉') put_char(static_cast<char>('0' + (cp - U'₀')), -1);
-        else put_char('?', level);
+        if (cp >= U'₀' && cp <= U'₉') {
+          put_char(static_cast<char>('0' + (cp - U'₀')), -1);
+        } else {
+          put_char('?', level);
+          if (record) record_unsupported(cp);
+          if (unsupported && std::find(unsupported->begin(), unsupported->end(), cp) == unsupported->end())
+            unsupported->push_back(cp);
+        }
     }
   }
   return runs;
@@ -510,3 +540,21 @@ void Canvas::blit(const Image& image, const Box& box) {
 Image Canvas::to_image() const { return image_of_bgr(mat_); }
 
 }  // namespace glassgrind::render::detail
+
+namespace glassgrind::render {
+
+std::vector<char32_t> unsupported_code_points(std::string_view text) {
+  std::vector<char32_t> out;
+  detail::parse_rich(text, false, &out);
+  return out;
+}
+
+std::vector<char32_t> take_unsupported_code_points() {
+  detail::UnsupportedRecord& r = detail::unsupported_record();
+  const std::lock_guard lock(r.mutex);
+  std::vector<char32_t> out(r.seen.begin(), r.seen.end());
+  r.seen.clear();
+  return out;
+}
+
+}  // namespace glassgrind::render

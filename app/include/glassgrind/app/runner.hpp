@@ -73,8 +73,9 @@ ScenarioResult run_scenario(const Scenario& scenario, const Progress& progress =
 /// Writes the report folder atomically: samples*.csv.zst (the cycles that
 /// samples selects; none with Mode::none; result.tables if they hold that), deviation*.csv.zst, wheel*.ngc,
 /// unless pages is false the PNG pages (compare.png as well when there are
-/// several strategies, all drawn from every cycle in memory), and last
-/// report.json with each run's files entry (files_json). rows are the
+/// several strategies, all drawn from every cycle in memory), report.html
+/// (write_report_html), and last report.json with each run's files entry
+/// (files_json). rows are the
 /// scenario's checked expectations, shown on summary.png. Throws Error on a
 /// bad selection or a failed write; the previous folder is then left as it was.
 void write_report(const ScenarioResult& result, const std::filesystem::path& dir, bool pages = true,
@@ -88,7 +89,9 @@ FolderKind report_folder_kind();
 /// Renders the PNG pages of a finished report folder into out_dir. A report
 /// without samples (--samples none) gets the pages that do not need them
 /// (path, radii, deviation) and leaves the others as they are; returns notes
-/// saying so, and that pages drawn from every Nth cycle are.
+/// saying so, and that pages drawn from every Nth cycle are. Then writes
+/// out_dir/report.html with every page of out_dir, linking the data files of
+/// report_dir.
 std::vector<std::string> render_report_dir(const std::filesystem::path& report_dir,
                                            const std::filesystem::path& out_dir);
 

@@ -8,13 +8,16 @@
 //
 // Text accepts UTF-8 with a few symbols drawn by hand (the Hershey fonts are
 // ASCII only): φ θ µ ° Δ × ± − – — · ≤ ≥ → ² ³ ¹ and subscript digits ₀–₉;
-// "^{...}" and "_{...}" set super- and subscripts. A lone '^' or '_' is literal.
+// "…" is written "...". "^{...}" and "_{...}" set super- and subscripts. A
+// lone '^' or '_' is literal. Any other code point is drawn as '?' and
+// recorded (unsupported_code_points, take_unsupported_code_points).
 #include <glassgrind/render/image.hpp>
 
 #include <deque>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace glassgrind::render {
@@ -22,6 +25,13 @@ namespace glassgrind::render {
 namespace detail {
 class Canvas;  // the OpenCV drawing surface, defined in render/src
 }
+
+/// The code points of UTF-8 text that page text cannot draw (each once, in
+/// order of appearance); invalid UTF-8 counts as U+FFFD. Empty: all drawable.
+std::vector<char32_t> unsupported_code_points(std::string_view text);
+/// The code points page text has met but could not draw (drawn as '?') since
+/// the previous call, on any thread, ascending; clears the record.
+std::vector<char32_t> take_unsupported_code_points();
 
 /// A rectangle in page units (logical pixels; image pixels = units × scale).
 struct Rect {
