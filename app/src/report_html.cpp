@@ -4,7 +4,7 @@
 // report.html shows what report.json says and nothing computed beside it;
 // `render` rebuilds the same file from a finished folder. Every number is
 // printed to 6 significant digits, integers and flags as they are, a null (a
-// value that is not finite, or absent) as "–".
+// value that is not finite, or absent) and an empty text as "–".
 #include <glassgrind/app/check.hpp>
 #include <glassgrind/app/report_html.hpp>
 #include <glassgrind/geometry/error.hpp>
@@ -45,7 +45,8 @@ render::HtmlCell cell_of(const json& v) {
   if (v.is_boolean()) return {v.get<bool>() ? "yes" : "no", HtmlTone::plain};
   if (v.is_number_integer() || v.is_number_unsigned()) return {v.dump(), HtmlTone::number};
   if (v.is_number()) return {fmt::format("{:.{}g}", v.get<double>(), table_digits), HtmlTone::number};
-  if (v.is_string()) return {v.get<std::string>(), HtmlTone::plain};
+  if (v.is_string()) return v.get<std::string>().empty() ? render::HtmlCell{"–", HtmlTone::muted}
+                                                        : render::HtmlCell{v.get<std::string>(), HtmlTone::plain};
   return {v.dump(), HtmlTone::plain};
 }
 

@@ -26,6 +26,8 @@ constexpr double axes_title_font = 13.0;
 constexpr double legend_font = 11.5;
 constexpr double note_font = 11.0;
 constexpr double strip_font = 11.5;
+/// Strip labels closer than this (page units) clash; a second row clears it.
+constexpr double strip_clash_margin = 2.0;
 constexpr double pad_unit = 6.0;
 constexpr double tick_length = 5.0;
 constexpr double legend_sample_length = 26.0;
@@ -601,7 +603,10 @@ void Axes::draw(Canvas& cv) const {
     for (const VerticalLine& v : vlines_)
       if (!v.label.empty() && finite(v.x)) labels.push_back({to_pixel(v.x, 0).x, v.label, palette::text});
     std::sort(labels.begin(), labels.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
-    const double row_h = strip_font * s * 1.5;
+    // one label's box and more than the clash margin: a label that clashes in
+    // the first row fits in the second (the corner close-ups' A, B and D, E)
+    const double row_h =
+        cv.text_box("A", 0.0, 0.0, HAlign::center, VAnchor::top, strip_style).height() + 1.5 * strip_clash_margin * s;
     for (const StripLabel& l : labels) {
       if (l.x < plot.x0 || l.x > plot.x1) continue;
       for (int row = 0; row < 2; ++row) {
@@ -610,7 +615,7 @@ void Axes::draw(Canvas& cv) const {
         const double shift = b.x0 < plot.x0 + 2 ? plot.x0 + 2 - b.x0 : (b.x1 > plot.x1 - 2 ? plot.x1 - 2 - b.x1 : 0.0);
         b.x0 += shift, b.x1 += shift;
         bool clash = false;
-        for (const Box& o : placed) clash = clash || b.overlaps(o, 2.0 * s);
+        for (const Box& o : placed) clash = clash || b.overlaps(o, strip_clash_margin * s);
         if (clash) continue;
         cv.text(l.text, 0.5 * (b.x0 + b.x1), b.y0, HAlign::center, VAnchor::top, strip_style);
         placed.push_back(b);

@@ -79,8 +79,9 @@ return {ready: document.readyState, imgs: imgs, tables: tables, links: links,
 """
 
 
-def check(driver, html_path, folder):
-    """Every fault found in html_path (the PNG files and links are those of folder); [] when it passes."""
+def check(driver, html_path, folder, shot_path):
+    """Every fault found in html_path (the PNG files and links are those of folder); [] when it passes.
+    The screenshot is kept in shot_path, for a look when it fails."""
     faults = []
     driver.get("file://" + urllib.parse.quote(os.path.abspath(html_path)))
     dom = driver.execute_script(DOM_PROBE)
@@ -118,6 +119,8 @@ def check(driver, html_path, folder):
         if not os.path.isfile(target):
             faults.append(f"link {href}: no such file")
     shot = driver.get_screenshot_as_png()
+    with open(shot_path, "wb") as f:
+        f.write(shot)
     if ink_fraction(shot) < MIN_INK_FRACTION:
         faults.append(f"the screenshot is blank ({ink_fraction(shot):.4f} ink)")
     elements = driver.find_elements(By.CSS_SELECTOR, "figure img")
@@ -157,7 +160,8 @@ def main():
     shutil.rmtree(scratch, ignore_errors=True)
     os.makedirs(scratch)
     report = os.path.join(scratch, "report")
-    subprocess.run([glassgrind, "simulate", scenario, "-o", report, "--quiet"], check=True)
+    subprocess.run([glassgrind, "simulate", scenario, "-o", report, "--quiet"], check=True,
+                   stdout=subprocess.DEVNULL)
     html = os.path.join(report, "report.html")
 
     opts = webdriver.ChromeOptions()
@@ -170,10 +174,11 @@ def main():
                               options=opts)
     try:
         driver.set_page_load_timeout(PAGE_LOAD_TIMEOUT_S)
-        faults = check(driver, html, report)
+        faults = check(driver, html, report, os.path.join(scratch, "report.png"))
+        # the spoilt copy beside the original, so that its links and pages are the same
         spoilt = os.path.join(report, "spoilt.html")
         spoil(html, spoilt)
-        caught = check(driver, spoilt, report)
+        caught = check(driver, spoilt, report, os.path.join(scratch, "spoilt.png"))
         os.remove(spoilt)
     finally:
         driver.quit()
