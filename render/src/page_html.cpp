@@ -79,7 +79,8 @@ p.facts { margin: 2px 0; color: #444; }
 table { border-collapse: collapse; margin: 6px 0 14px; }
 caption { text-align: left; font-weight: bold; padding: 4px 0; }
 th, td { border: 1px solid #d0d0d0; padding: 3px 8px; vertical-align: top; }
-th { background: #eef3f6; text-align: left; }
+td { white-space: nowrap; }
+th { background: #eef3f6; text-align: left; max-width: 9em; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
 td.pass { color: #006b4e; font-weight: bold; }
 td.fail { color: #b04a00; font-weight: bold; background: #fff1e6; }
@@ -88,6 +89,17 @@ figure { margin: 18px 0 30px; }
 figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
 figcaption { margin-top: 4px; }
 )";
+
+/// Escaped text with a line-break opportunity after each '_' and '.': the
+/// column names of report.json ("removal.min_tip_clearance_mm") then wrap.
+std::string breakable(const std::string& escaped) {
+  std::string out;
+  for (const char c : escaped) {
+    out += c;
+    if (c == '_' || c == '.') out += "<wbr>";
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -187,7 +199,7 @@ std::string report_html(const HtmlReport& r) {
   }
   for (const HtmlTable& t : r.tables) {
     o += "<h2>" + html_escape(t.title) + "</h2>\n<table id=\"" + html_escape(t.id) + "\">\n<thead><tr>";
-    for (const std::string& h : t.header) o += "<th>" + html_escape(h) + "</th>";
+    for (const std::string& h : t.header) o += "<th>" + breakable(html_escape(h)) + "</th>";
     o += "</tr></thead>\n<tbody>\n";
     for (const auto& row : t.rows) {
       o += "<tr>";

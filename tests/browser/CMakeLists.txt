@@ -4,6 +4,5 @@
 # machine without them fails the check rather than skipping it.
 add_test(NAME browser.report_html
   COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/check_report_html.py"
-          $<TARGET_FILE:glassgrind> "${PROJECT_SOURCE_DIR}/scenarios/rectangle/scenario.toml"
-          "${CMAKE_CURRENT_BINARY_DIR}/scratch")
+          $<TARGET_FILE:glassgrind> "${CMAKE_CURRENT_BINARY_DIR}/scratch")
 set_tests_properties(browser.report_html PROPERTIES LABELS browser TIMEOUT 120)

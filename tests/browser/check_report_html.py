@@ -14,8 +14,11 @@ first and last image are not blank. Then it spoils a copy of the file (one
 image's bytes, one table's rows) and requires the same check to find both
 faults: a check that cannot fail proves nothing.
 
-Usage: check_report_html.py GLASSGRIND SCENARIO SCRATCH_DIR
-Run with Debian's /usr/bin/python3 (the one that has python3-selenium).
+Usage: check_report_html.py GLASSGRIND SCRATCH_DIR
+The scenario is a 200 x 120 mm plate under two strategies with two
+expectations (one met, one missed, so that both show), written into
+SCRATCH_DIR. Run with Debian's /usr/bin/python3 (the one that has
+python3-selenium).
 """
 import io
 import os
@@ -24,6 +27,7 @@ import shutil
 import struct
 import subprocess
 import sys
+import time
 import urllib.parse
 
 CHROMIUM = "/usr/bin/chromium"
@@ -33,6 +37,25 @@ CHROMEDRIVER = "/usr/bin/chromedriver"
 MIN_INK_FRACTION = 0.02
 #: A pixel is "ink" when some channel is below this (0-255).
 INK_LEVEL = 200
+PLATE_NGC = "G21 G90 G17\nG0 X0 Y0\nG1 X200 Y0 F3600\nG1 X200 Y120\nG1 X0 Y120\nG1 X0 Y0\nM2\n"
+#: A name with markup in it: report.html must show it as text.
+PLATE_SCENARIO = """name = "plate <i>&</i>"
+[part]
+program = "plate.ngc"
+[wheel]
+radius_mm = 75
+[process]
+depth_mm = 0.13
+[machine]
+v_max_mm_per_min = 3600
+accel_x_mm_per_s2 = 50
+accel_y_mm_per_s2 = 50
+[planner]
+strategies = ["four-arc", "pivot"]
+[expect]
+"runs.four-arc.summary.convex_corners" = { value = 4, abs = 0.5 }
+"runs.pivot.summary.tip_contact_length_mm" = { max = 0 }
+"""
 #: Seconds chromium may take to load the page (it is local; ~1 s is usual).
 PAGE_LOAD_TIMEOUT_S = 30
 
@@ -79,9 +102,10 @@ return {ready: document.readyState, imgs: imgs, tables: tables, links: links,
 """
 
 
-def check(driver, html_path, folder, shot_path):
+def check(driver, html_path, folder, shot_path=None):
     """Every fault found in html_path (the PNG files and links are those of folder); [] when it passes.
-    The screenshot is kept in shot_path, for a look when it fails."""
+    With shot_path, also the screenshots: of the top of the page (kept in shot_path, for a look when
+    it fails) and with the first and the last page image scrolled into view."""
     faults = []
     driver.get("file://" + urllib.parse.quote(os.path.abspath(html_path)))
     dom = driver.execute_script(DOM_PROBE)
@@ -118,20 +142,23 @@ def check(driver, html_path, folder, shot_path):
         target = os.path.normpath(os.path.join(os.path.dirname(html_path), urllib.parse.unquote(href)))
         if not os.path.isfile(target):
             faults.append(f"link {href}: no such file")
+    if shot_path is None:
+        return faults
     shot = driver.get_screenshot_as_png()
     with open(shot_path, "wb") as f:
         f.write(shot)
     if ink_fraction(shot) < MIN_INK_FRACTION:
         faults.append(f"the screenshot is blank ({ink_fraction(shot):.4f} ink)")
+    # the viewport with an image filling it (an element screenshot costs several seconds more)
     elements = driver.find_elements(By.CSS_SELECTOR, "figure img")
     for el in elements[:1] + elements[-1:]:
-        driver.execute_script("arguments[0].scrollIntoView();", el)
         if el.size["width"] == 0 or el.size["height"] == 0:
             faults.append("an image is laid out with no size")
             continue
-        ink = ink_fraction(el.screenshot_as_png)
+        driver.execute_script("arguments[0].scrollIntoView();", el)
+        ink = ink_fraction(driver.get_screenshot_as_png())
         if ink < MIN_INK_FRACTION:
-            faults.append(f"an image shows blank on screen ({ink:.4f} ink)")
+            faults.append(f"a page image shows blank on screen ({ink:.4f} ink)")
     return faults
 
 
@@ -150,18 +177,26 @@ def spoil(html_path, out_path):
 
 
 def main():
-    if len(sys.argv) != 4:
+    if len(sys.argv) != 3:
         sys.exit(__doc__)
-    glassgrind, scenario, scratch = sys.argv[1:]
+    glassgrind, scratch = sys.argv[1:]
+    start = time.monotonic()
     for exe in (CHROMIUM, CHROMEDRIVER):
         if not os.access(exe, os.X_OK):
             sys.exit(f"browser check: {exe} is missing: install chromium and chromium-driver "
                      "(scripts/setup-debian.sh)")
     shutil.rmtree(scratch, ignore_errors=True)
     os.makedirs(scratch)
+    with open(os.path.join(scratch, "plate.ngc"), "w") as f:
+        f.write(PLATE_NGC)
+    scenario = os.path.join(scratch, "scenario.toml")
+    with open(scenario, "w") as f:
+        f.write(PLATE_SCENARIO)
     report = os.path.join(scratch, "report")
+    # not --strict: the missed expectation is meant
     subprocess.run([glassgrind, "simulate", scenario, "-o", report, "--quiet"], check=True,
                    stdout=subprocess.DEVNULL)
+    simulated = time.monotonic()
     html = os.path.join(report, "report.html")
 
     opts = webdriver.ChromeOptions()
@@ -178,7 +213,7 @@ def main():
         # the spoilt copy beside the original, so that its links and pages are the same
         spoilt = os.path.join(report, "spoilt.html")
         spoil(html, spoilt)
-        caught = check(driver, spoilt, report, os.path.join(scratch, "spoilt.png"))
+        caught = check(driver, spoilt, report)  # the DOM alone: the faults are in it
         os.remove(spoilt)
     finally:
         driver.quit()
@@ -186,12 +221,18 @@ def main():
         print(f"report.html: {f}")
     expected = ["did not load", "no rows"]
     missed = [e for e in expected if not any(e in c for c in caught)]
+    # and the screenshot criterion tells a blank page from the real one
+    blank = io.BytesIO()
+    Image.new("RGB", (1700, 1300), "white").save(blank, format="PNG")
+    if ink_fraction(blank.getvalue()) >= MIN_INK_FRACTION:
+        missed.append("a white screenshot")
     for m in missed:
         print(f"the check did not notice a spoilt copy's fault ('{m}'); it found: {caught}")
     if faults or missed:
         sys.exit(1)
     print(f"report.html: {len(os.listdir(report))} files, every image loaded, every table filled; "
-          f"the spoilt copy was caught ({len(caught)} faults)")
+          f"the spoilt copy was caught ({len(caught)} faults); simulate {simulated - start:.1f} s, "
+          f"browser {time.monotonic() - simulated:.1f} s")
 
 
 if __name__ == "__main__":
