@@ -360,11 +360,11 @@ int run_cli(int argc, char** argv) {
   sim_verbosity.add_to(*sim_cmd);
 
   // render
-  CLI::App* render_cmd = app.add_subcommand("render", "render the PNG pages of a finished report folder again");
+  CLI::App* render_cmd = app.add_subcommand("render", "render the PNG pages and report.html of a finished report folder again");
   std::string render_input, render_output;
   Verbosity render_verbosity;
   render_cmd->add_option("report_dir", render_input, "report folder written by simulate")->required();
-  render_cmd->add_option("-o,--output", render_output, "where to write the pages (default: the report folder)");
+  render_cmd->add_option("-o,--output", render_output, "where to write the pages and report.html (default: the report folder)");
   render_verbosity.add_to(*render_cmd);
 
   // check
