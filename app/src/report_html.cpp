@@ -184,8 +184,10 @@ render::HtmlReport html_report_of(const json& doc, std::vector<render::HtmlPage>
   auto link = [&](const std::string& name, const std::string& note) {
     if (has_file(name)) r.files.push_back({data_prefix + name, note});
   };
-  link("report.json", fmt::format("the whole report ({} version {})", doc.value("schema", std::string()),
-                                  doc.value("schema_version", 0)));
+  // always there: simulate writes it last, after report.html
+  r.files.push_back({data_prefix + "report.json", fmt::format("the whole report ({} version {})",
+                                                              doc.value("schema", std::string()),
+                                                              doc.value("schema_version", 0))});
   for (std::size_t i = 0; i < strategies.size(); ++i) {
     const std::string& s = strategies[i];
     const json& files = at_path(doc["runs"][s], "files");

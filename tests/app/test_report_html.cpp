@@ -66,7 +66,8 @@ std::vector<std::string> file_links(const std::string& html) {
 TEST_CASE("simulate and render write a report.html with every page, the tables and links to the files",
           "[app][html]") {
   Folder f;
-  const ScenarioResult result = run_scenario(load_scenario(plate_scenario(f.dir)));
+  ScenarioResult result = run_scenario(load_scenario(plate_scenario(f.dir)));
+  for (auto& r : result.runs) round_to_table_precision(r.result);  // as simulate does: render then draws the same
   const std::vector<CheckRow> rows = {{"runs.four-arc.summary.convex_corners", "4 ± 0.5", "4", true},
                                       {"runs.pivot.summary.max_overcut_mm", "<= 1e-9", "0.002", false}};
   const fs::path out = f.dir / "report";

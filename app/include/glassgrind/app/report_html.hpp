@@ -27,9 +27,10 @@ std::vector<std::string> page_files_in(const std::filesystem::path& dir);
 
 /// The contents of report.html for the report document doc (report.json as
 /// written): a table of the runs' summaries, one of the corners per run, the
-/// expectations with pass or fail (when there are any), links to the files
-/// report.json names (prefixed by data_prefix, the report folder relative to
-/// report.html: "" or ending in '/') for which has_file is true, and pages.
+/// expectations with pass or fail (when there are any), links to report.json
+/// and to the files it names for which has_file is true (prefixed by
+/// data_prefix, the report folder relative to report.html: "" or ending in
+/// '/'), and pages.
 render::HtmlReport html_report_of(const nlohmann::json& doc, std::vector<render::HtmlPage> pages,
                                   const std::string& data_prefix,
                                   const std::function<bool(const std::string& name)>& has_file);
