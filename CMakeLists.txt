@@ -27,6 +27,8 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+include(GNUInstallDirs)
+include(cmake/glassgrindPrivateDeps.cmake)
 include(cmake/glassgrind_module.cmake)
 
 add_subdirectory(geometry)
@@ -35,6 +37,8 @@ add_subdirectory(removal)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(app)
+add_subdirectory(packaging)
+include(cmake/glassgrind_install.cmake)
 
 if(GLASSGRIND_TESTS)
   enable_testing()

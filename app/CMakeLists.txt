@@ -1,24 +1,20 @@
-# zstd compresses the report's tables (app/src/samples_io.cpp): its CMake
-# package where it ships one (Debian 12's libzstd-dev does), else pkg-config.
-# GLOBAL: the report fuzz target (tests/fuzz) compiles the reader in too.
-find_package(zstd 1.4 CONFIG QUIET GLOBAL)
-if(TARGET zstd::libzstd_shared)
-  set(GLASSGRIND_ZSTD zstd::libzstd_shared)
-elseif(TARGET zstd::libzstd_static)
-  set(GLASSGRIND_ZSTD zstd::libzstd_static)
-else()
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(GLASSGRIND_PC_ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd>=1.4)
-  set(GLASSGRIND_ZSTD PkgConfig::GLASSGRIND_PC_ZSTD)
-endif()
+# zstd compresses the report's tables (app/src/samples_io.cpp); GLOBAL: the
+# report fuzz target (tests/fuzz) compiles the reader in too.
+glassgrind_find_zstd(GLOBAL)
 set(GLASSGRIND_ZSTD ${GLASSGRIND_ZSTD} CACHE INTERNAL "the zstd library target")
 
 glassgrind_module(app PUBLIC glassgrind::sim glassgrind::render
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE ${GLASSGRIND_ZSTD})
-# Profiles named by `profile = "..."` or --machine/--wheel are looked up here
-# (and in $GLASSGRIND_PROFILE_PATH first).
-target_compile_definitions(glassgrind_app PRIVATE GLASSGRIND_PROFILE_DIR="${PROJECT_SOURCE_DIR}/profiles")
+# Profiles named by `profile = "..."` or --machine/--wheel are looked up in
+# $GLASSGRIND_PROFILE_PATH, then in the installed profiles folder, found
+# relative to the running executable (so an installed or unpacked tree is
+# relocatable), then in the source tree's profiles/ (a binary in the build tree).
+file(RELATIVE_PATH GLASSGRIND_PROFILE_DIR_FROM_EXE "/${CMAKE_INSTALL_BINDIR}"
+  "/${CMAKE_INSTALL_DATADIR}/glassgrind/profiles")
+target_compile_definitions(glassgrind_app PRIVATE
+  GLASSGRIND_PROFILE_DIR="${PROJECT_SOURCE_DIR}/profiles"
+  GLASSGRIND_PROFILE_DIR_FROM_EXE="${GLASSGRIND_PROFILE_DIR_FROM_EXE}")
 
 # --version: the project version and the commit of the tree, read when CMake
 # configures; a commit (HEAD or the branch it names moves) configures again.

@@ -1,6 +1,7 @@
 # One helper makes every module library: glassgrind_<name>, aliased
 # glassgrind::<name>, with its public headers in <name>/include and its
-# sources globbed from <name>/src.
+# sources globbed from <name>/src. Every module is installed and exported
+# (cmake/glassgrind_install.cmake, docs/packaging.md).
 add_library(glassgrind_warnings INTERFACE)
 add_library(glassgrind::warnings ALIAS glassgrind_warnings)
 target_compile_options(glassgrind_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -20,12 +21,21 @@ function(glassgrind_module name)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
   add_library(glassgrind_${name} STATIC ${sources})
   add_library(glassgrind::${name} ALIAS glassgrind_${name})
-  target_include_directories(glassgrind_${name} PUBLIC
-    "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  # The public headers as a file set: in the build tree they are used where
+  # they are, and install(TARGETS ... FILE_SET HEADERS) copies them to
+  # <prefix>/include with the include directory the exported target names.
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp")
+  target_sources(glassgrind_${name} PUBLIC FILE_SET HEADERS
+    BASE_DIRS "${CMAKE_CURRENT_SOURCE_DIR}/include" FILES ${headers})
+  # The warnings are the project's, not a consumer's: build tree only, so
+  # the installed targets do not name them.
   target_link_libraries(glassgrind_${name}
     PUBLIC ${ARG_PUBLIC}
-    PRIVATE glassgrind::warnings ${ARG_PRIVATE})
-  set_target_properties(glassgrind_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    PRIVATE $<BUILD_INTERFACE:glassgrind::warnings> ${ARG_PRIVATE})
+  # Installed and exported as glassgrind::<name> (cmake/glassgrind_install.cmake).
+  set_target_properties(glassgrind_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON
+    EXPORT_NAME ${name})
+  set_property(GLOBAL APPEND PROPERTY GLASSGRIND_MODULES glassgrind_${name})
   # No code reads errno after a math function, and without it sqrt is one
   # instruction the compiler can schedule and vectorise (the removal front
   # solver takes several per cycle).

@@ -1,2 +1,2 @@
-find_package(CGAL 5.5 REQUIRED)
+glassgrind_find_cgal()
 glassgrind_module(removal PUBLIC glassgrind::geometry PRIVATE CGAL::CGAL)

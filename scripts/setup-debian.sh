@@ -8,6 +8,10 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   catch2 libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libdxflib-dev libbenchmark-dev libzstd-dev
+  # packaging (docs/packaging.md): man pages from --help; CPack's DEB
+  # generator derives Depends with dpkg-shlibdeps (dpkg-dev), which finds
+  # the binaries with file
+  help2man dpkg-dev file
   # LinuxCNC's rs274 G-code interpreter: a test oracle only (tests/planner/
   # test_gcode_oracle.cpp compares the reader with it), never linked
   linuxcnc-uspace

@@ -24,6 +24,7 @@ glassgrind_tests(sim)
 glassgrind_tests(removal)
 glassgrind_tests(render)
 glassgrind_tests(app)
+add_subdirectory(install)
 
 # Each scenario is its own CTest test (label "scenario"); scripts/test.sh
 # runs them all at once through `glassgrind check scenarios/` instead.

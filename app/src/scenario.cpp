@@ -559,6 +559,18 @@ std::vector<fs::path> profile_folders() {
       rest.remove_prefix(colon + 1);
     }
   }
+  // An installed or unpacked tree: <prefix>/share/glassgrind/profiles beside
+  // <prefix>/bin/glassgrind, wherever the tree is (docs/packaging.md). In
+  // the build tree there is none, and the source tree's folder is used.
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && !exe.empty()) {
+    const fs::path installed = (exe.parent_path() / GLASSGRIND_PROFILE_DIR_FROM_EXE).lexically_normal();
+    if (fs::is_directory(installed, ec)) {
+      dirs.push_back(installed);
+      return dirs;
+    }
+  }
   dirs.emplace_back(GLASSGRIND_PROFILE_DIR);
   return dirs;
 }

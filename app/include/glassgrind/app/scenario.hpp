@@ -77,7 +77,9 @@ struct Scenario {
 };
 
 /// The folders named profiles are looked up in: $GLASSGRIND_PROFILE_PATH
-/// (':'-separated), then the project's profiles/ folder.
+/// (':'-separated), then <prefix>/share/glassgrind/profiles of an installed
+/// tree (found from the running executable, /proc/self/exe), or, when the
+/// executable is not in one (the build tree), the source tree's profiles/.
 std::vector<std::filesystem::path> profile_folders();
 
 /// The file of a profile: `name` itself, relative to dir, if it ends in
