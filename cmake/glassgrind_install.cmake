@@ -86,11 +86,11 @@ set(CPACK_DEBIAN_RUNTIME_FILE_NAME DEB-DEFAULT)
 # Runtime: Depends from dpkg-shlibdeps, i.e. the Debian packages that hold
 # the shared libraries the binary really loads (its ELF NEEDED entries).
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
+# (CPack puts CPACK_PACKAGE_DESCRIPTION_SUMMARY first and indents these lines)
 set(CPACK_DEBIAN_RUNTIME_DESCRIPTION
-  "arc-spline corner planning and material-removal simulation for flat-glass edge grinding
- The glassgrind command plans wheel-centre paths for flat-glass edge grinding
- (the four-arc corner transition of Ren et al. 2017) and checks them with a
- time-stepped simulation that removes material exactly.")
+  "The glassgrind command plans wheel-centre paths for flat-glass edge grinding
+(the four-arc corner transition of Ren et al. 2017) and checks them with a
+time-stepped simulation that removes material exactly.")
 # Development: static libraries have no NEEDED entries for dpkg-shlibdeps to
 # read, so its Depends are the -dev packages of what they link and of what the
 # public headers include: a subset of scripts/setup-debian.sh's list
@@ -106,7 +106,7 @@ list(JOIN GLASSGRIND_DEV_DEPENDS ", " dev_depends)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS "glassgrind (= ${PROJECT_VERSION}), ${dev_depends}")
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEVELOPMENT_DESCRIPTION
-  "glassgrind's C++ libraries: planner, simulation, removal, report pages
- Static libraries, headers, a CMake package (find_package(glassgrind),
- targets glassgrind::planner, glassgrind::sim, ...) and a pkg-config file.")
+  "glassgrind's C++ libraries (planner, simulation, removal, report pages):
+static libraries, headers, a CMake package (find_package(glassgrind),
+targets glassgrind::planner, glassgrind::sim, ...) and a pkg-config file.")
 include(CPack)

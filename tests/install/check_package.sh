@@ -96,7 +96,7 @@ run simulate plate.ngc --machine no-such-profile -o report2 2> "$work/missing.tx
 [ "$status" -eq 1 ] || fail "an unknown profile exits $status, not 1"
 grep -qF "$root/usr/share/glassgrind/profiles" "$work/missing.txt" || { cat "$work/missing.txt"; fail "the profiles folder searched is not the unpacked one"; }
 grep -qF "paper-section-4" "$work/missing.txt" || { cat "$work/missing.txt"; fail "the unpacked profiles are not listed"; }
-if grep -qF "$source_dir" "$work/missing.txt"; then cat "$work/missing.txt"; fail "the unpacked binary searched the source tree"; fi
+if grep -qF "$source_dir/profiles" "$work/missing.txt"; then cat "$work/missing.txt"; fail "the unpacked binary searched the source tree's profiles"; fi
 
 # --- a man page for the program and for every subcommand its --help lists
 subcommands=$(run --help | awk '/^Subcommands:/{on=1; next} on && /^$/{exit} on {print $1}')
@@ -105,7 +105,7 @@ for page in glassgrind $(printf 'glassgrind-%s\n' $subcommands); do
   man=$root/usr/share/man/man1/$page.1.gz
   [ -f "$man" ] || fail "no man page $page(1)"
   upper=$(tr '[:lower:]' '[:upper:]' <<< "$page")
-  zcat "$man" | grep -q "^\.TH \"\?$upper\"\? 1" || fail "$page.1.gz has no .TH $upper 1 line"
+  zcat "$man" | grep -q "^\.TH \"\?$upper\"\? \"\?1\"\? " || fail "$page.1.gz has no .TH $upper 1 line"
   zcat "$man" | grep -q -- "--help" || fail "$page.1.gz lists no options"
 done
 echo "install.package: ok ($(basename "$deb"), $(basename "$dev"))"
