@@ -55,9 +55,10 @@ set(option_cases "")
 set(value_cases "")
 foreach(sub IN LISTS subcommands)
   help_of(sub_help ${sub})
-  section_lines(lines "${sub_help}" Options)
+  # every option line, in "Options:" and in the option groups
+  # (e.g. "Plan parameters ...:"): two spaces, then the option's names
   set(options "")
-  foreach(line IN LISTS lines)
+  foreach(line IN LISTS sub_help)
     if(NOT line MATCHES "^  (-[^ ]+)")
       continue()
     endif()

@@ -37,14 +37,16 @@ expect "--engine" glassgrind simulate --en
 expect "fast reference" glassgrind simulate --engine ""
 expect "reference" glassgrind simulate part.ngc --engine r
 expect "--decimals" glassgrind plan part.ngc --dec
+# an option of a group ("Plan parameters"), not of "Options:"
+expect "--period-s" glassgrind simulate --period
 expect "--junit" glassgrind check scenarios/ --ju
-expect "--jobs --json" glassgrind check -j scenarios/ --j
+expect "--jobs --json --junit" glassgrind check -j scenarios/ --j
 # an option of another subcommand is not offered
 expect "" glassgrind simulate --ju
 # file names are left to bash (complete -o default)
 expect "" glassgrind simulate pa
 # every option of `simulate --help` is offered after `simulate --`
-for opt in $("$glassgrind" simulate --help | awk '/^ +-/ {print $1}' | tr ',' '\n' | sort -u); do
+for opt in $("$glassgrind" simulate --help | awk '/^ +-/ {print $1}' | tr ',' '\n' | grep -- '^--' | sort -u); do
   grep -qw -- "$opt" <<< " $(offered glassgrind simulate --) " || fail "simulate $opt is not offered"
 done
 echo "install.completion: ok"
