@@ -15,4 +15,5 @@ add_test(NAME install.completion
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_completion.sh"
     "${PROJECT_BINARY_DIR}/packaging/glassgrind.bash" "$<TARGET_FILE:glassgrind>")
 set_tests_properties(install.consumer install.package install.completion PROPERTIES LABELS install)
-set_tests_properties(install.consumer install.package PROPERTIES TIMEOUT 600)
+# about a minute each on two idle cores; the limit leaves room for a loaded machine
+set_tests_properties(install.consumer install.package PROPERTIES TIMEOUT 1500)

@@ -106,6 +106,6 @@ for page in glassgrind $(printf 'glassgrind-%s\n' $subcommands); do
   [ -f "$man" ] || fail "no man page $page(1)"
   upper=$(tr '[:lower:]' '[:upper:]' <<< "$page")
   zcat "$man" | grep -q "^\.TH \"\?$upper\"\? \"\?1\"\? " || fail "$page.1.gz has no .TH $upper 1 line"
-  zcat "$man" | grep -q -- "--help" || fail "$page.1.gz lists no options"
+  zcat "$man" | grep -qF -- '\-\-help' || fail "$page.1.gz lists no options"
 done
 echo "install.package: ok ($(basename "$deb"), $(basename "$dev"))"
