@@ -10,7 +10,8 @@ add_test(NAME install.consumer
 list(JOIN GLASSGRIND_DEV_DEPENDS " " dev_depends)
 add_test(NAME install.package
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_package.sh" "${CMAKE_CPACK_COMMAND}" "${PROJECT_BINARY_DIR}"
-    "${scratch}/package" "${PROJECT_VERSION}" "${PROJECT_SOURCE_DIR}" "${dev_depends}")
+    "${scratch}/package" "${PROJECT_VERSION}" "${PROJECT_SOURCE_DIR}" "${dev_depends}"
+    "${CMAKE_INSTALL_LIBDIR}")
 add_test(NAME install.completion
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_completion.sh"
     "${PROJECT_BINARY_DIR}/packaging/glassgrind.bash" "$<TARGET_FILE:glassgrind>")

@@ -6,10 +6,10 @@
 # simulate on the default machine profile, which it must find in the
 # unpacked tree (never in the source tree). Nothing is copied from the
 # source tree: the part program is written here.
-# Usage: check_package.sh CPACK BUILD_DIR SCRATCH VERSION SOURCE_DIR "DEV_DEPENDS..."
+# Usage: check_package.sh CPACK BUILD_DIR SCRATCH VERSION SOURCE_DIR "DEV_DEPENDS..." LIBDIR
 # SPDX-License-Identifier: GPL-3.0-or-later
 set -euo pipefail
-cpack=$1 build=$2 scratch=$3 version=$4 source_dir=$5 dev_depends=$6
+cpack=$1 build=$2 scratch=$3 version=$4 source_dir=$5 dev_depends=$6 libdir=$7
 . "$(dirname "$0")/scratch.sh"
 scratch_dir "$scratch"
 
@@ -51,8 +51,8 @@ for p in $dev_depends; do
     fail "glassgrind-dev depends on $p, which scripts/setup-debian.sh does not install"
 done
 dev_contents=$(dpkg-deb -c "$dev" | awk '{print $NF}')
-for f in ./usr/include/glassgrind/planner/plan.hpp ./usr/lib/libglassgrind_sim.a \
-  ./usr/lib/cmake/glassgrind/glassgrindConfig.cmake ./usr/lib/pkgconfig/glassgrind.pc; do
+for f in ./usr/include/glassgrind/planner/plan.hpp ./usr/$libdir/libglassgrind_sim.a \
+  ./usr/$libdir/cmake/glassgrind/glassgrindConfig.cmake ./usr/$libdir/pkgconfig/glassgrind.pc; do
   grep -qxF "$f" <<< "$dev_contents" || fail "glassgrind-dev lacks $f"
 done
 
@@ -68,8 +68,8 @@ run() { (cd "$work" && env -i PATH=/usr/bin:/bin HOME="$work" LC_ALL=C.UTF-8 "$b
 out=$(run --version)
 echo "$out"
 [[ $out == "glassgrind $version (git "*")" ]] || fail "--version prints '$out'"
-grep -q "^Version: $version\$" "$root/usr/lib/pkgconfig/glassgrind.pc" || fail "glassgrind.pc has not version $version"
-grep -q "set(PACKAGE_VERSION \"$version\")" "$root/usr/lib/cmake/glassgrind/glassgrindConfigVersion.cmake" ||
+grep -q "^Version: $version\$" "$root/usr/$libdir/pkgconfig/glassgrind.pc" || fail "glassgrind.pc has not version $version"
+grep -q "set(PACKAGE_VERSION \"$version\")" "$root/usr/$libdir/cmake/glassgrind/glassgrindConfigVersion.cmake" ||
   fail "glassgrindConfigVersion.cmake has not version $version"
 
 cat > "$work/plate.ngc" <<'NGC'
