@@ -11,12 +11,16 @@ packages=(
   # the Python module (python/, GLASSGRIND_PYTHON), its pytest suite and the
   # matplotlib example (examples/), all for Debian's /usr/bin/python3
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-pil
+  # packaging (docs/packaging.md): man pages from --help; CPack's DEB
+  # generator derives Depends with dpkg-shlibdeps (dpkg-dev), which finds
+  # the binaries with file
+  help2man dpkg-dev file
   # LinuxCNC's rs274 G-code interpreter: a test oracle only (tests/planner/
   # test_gcode_oracle.cpp compares the reader with it), never linked
   linuxcnc-uspace
   # the browser check of report.html (tests/browser/): headless Chromium
-  # driven by Selenium, screenshots read with Pillow
-  chromium chromium-driver python3-selenium python3-pil
+  # driven by Selenium, screenshots read with Pillow (python3-pil, above)
+  chromium chromium-driver python3-selenium
 )
 missing=()
 for p in "${packages[@]}"; do
