@@ -17,6 +17,7 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -1177,6 +1178,48 @@ DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOption
     throw Error(fmt::format("contour_index = {} is out of range: the drawing has {} closed loop{}",
                             options.contour_index, built.size(), built.size() == 1 ? "" : "s"),
                 {file, 0, 0});
+  if (options.contour_index < 0 && built.size() > 1) {
+    // every loop: a part and its holes, or several parts; in drawing order
+    // (by the first line of their entities)
+    std::vector<std::size_t> order(built.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    auto first_line = [&](std::size_t k) {
+      int line = std::numeric_limits<int>::max();
+      for (const auto& o : built[k].contour.origins) line = std::min(line, o.line);
+      return line;
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t c) { return first_line(a) < first_line(c); });
+    double largest_gap = 0.0;
+    for (std::size_t k : order) {
+      largest_gap = std::max(largest_gap, built[k].largest_gap);
+      out.contours.push_back({built[k].contour, built[k].curves, ContourKind::part, -1});
+    }
+    if (largest_gap > 0.0)
+      out.notes.push_back(fmt::format("joints closed up to {:.2g} mm apart (chain tolerance {} mm)",
+                                      largest_gap, tol));
+    classify_contours(out.contours);
+    std::size_t parts = 0;
+    for (const PartContour& pc : out.contours) parts += pc.kind == ContourKind::part ? 1 : 0;
+    out.notes.push_back(fmt::format("{} closed loops: {} part{}, {} hole{}", out.contours.size(),
+                                    parts, parts == 1 ? "" : "s", out.contours.size() - parts,
+                                    out.contours.size() - parts == 1 ? "" : "s"));
+    for (std::size_t k = 0; k < out.contours.size(); ++k) {
+      const PartContour& pc = out.contours[k];
+      out.notes.push_back(fmt::format(
+          "contour {} (line {}): {}{}, {} elements, {}, enclosing {:.1f} mm^2", k + 1,
+          pc.contour.location_of(0).line, to_string(pc.kind),
+          pc.parent >= 0 ? fmt::format(" of contour {}", pc.parent + 1) : std::string(),
+          pc.contour.segments.size(), pc.contour.is_ccw() ? "counter-clockwise" : "clockwise",
+          std::abs(pc.contour.signed_area_mm2())));
+    }
+    // `contour` is the largest loop, as with one loop
+    const std::size_t largest = static_cast<std::size_t>(
+        std::find(order.begin(), order.end(), std::size_t{0}) - order.begin());
+    out.contour = out.contours[largest].contour;
+    out.curves = out.contours[largest].curves;
+    return out;
+  }
   Loop& chosen = built[index];
   if (built.size() > 1)
     out.notes.push_back(fmt::format("{} closed loops found; using {} (area {:.1f} mm^2); {} other{} "
@@ -1195,6 +1238,7 @@ DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOption
                                   out.contour.segments.size(),
                                   out.contour.is_ccw() ? "counter-clockwise" : "clockwise",
                                   std::abs(out.contour.signed_area_mm2())));
+  out.contours.push_back({out.contour, out.curves, ContourKind::part, -1});
   return out;
 }
 

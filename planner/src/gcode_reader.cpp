@@ -137,6 +137,8 @@ class Reader {
   std::vector<Segment> segments;
   std::vector<geometry::SegmentOrigin> origins;
   std::vector<geometry::CurveSpan> curves;
+  /// Index in segments of the first move of each contour (contour mode).
+  std::vector<std::size_t> contour_starts{0};
   std::vector<std::string> notes;
   bool inch = false;
   int last_line_ = 0;
@@ -435,7 +437,10 @@ class Reader {
                          "and retract with G1",
                          motion_name(), first_axis->letter),
              first_axis->column);
-      // G1 Z-2: a plunge or retract, off the contour's XY path
+      // G1 Z-2: a plunge or retract, off the contour's XY path; after a
+      // closed contour, a lift that separates it from the next one
+      if (mode_ == ReadMode::contour && feed_started_ && !retracted_ && !contour_open())
+        retract("lift (feed move of Z alone)");
       note_once("plunge", fmt::format("feed moves of Z (or another axis) alone ignored: plunge and "
                                       "retract (first at line {}) do not move in X/Y",
                                       line_no_));
@@ -525,13 +530,20 @@ class Reader {
                          "closed contour, with G0 only before it or after it closes",
                          fmt_point(pos_), gap, fmt_point(first_feed_start_)),
              column);
-      retracted_ = true;
-      note(fmt::format("line {}: the G0 after the closed contour is taken as the final retract; "
-                       "later rapid moves are ignored",
-                       line_no_));
+      retract("G0");
     }
     pos_ = target;
     positioned_ = true;
+  }
+
+  /// The contour just closed is left (by a rapid, a lift or a return home):
+  /// a later feed move starts another contour.
+  void retract(const std::string& how) {
+    retracted_ = true;
+    if (contour_starts.size() == 1)
+      note(fmt::format("line {}: the {} after the closed contour is taken as the final retract "
+                       "(a feed move after it starts another contour)",
+                       line_no_, how));
   }
 
   /// Whether feed moves have started and not yet come back to their start.
@@ -572,10 +584,9 @@ class Reader {
                        name, name),
            g.column);
     if (mode_ == ReadMode::contour && feed_started_ && !retracted_) {
-      retracted_ = true;
-      note(fmt::format("line {}: the {} after the closed contour is taken as the final retract; "
-                       "later rapid moves are ignored",
-                       line_no_, name));
+      retract(name);
+      homed_xy_line_ = line_no_;  // a next contour must be positioned with G0 X.. Y..
+      homed_unknown_ = 3;
     } else if (!feed_started_) {
       homed_xy_line_ = line_no_;
       homed_unknown_ = 3;
@@ -591,10 +602,12 @@ class Reader {
                        "with G0 X.. Y.. before the contour",
                        "G28/G30", homed_xy_line_),
            block_column_);
-    if (mode_ == ReadMode::contour && retracted_)
-      fail("feed move after the final retract: the program holds more than one contour (only "
-           "one closed contour per program)",
-           block_column_);
+    if (mode_ == ReadMode::contour && retracted_) {
+      // another contour: a hole, or another part
+      retracted_ = false;
+      contour_starts.push_back(segments.size());
+      first_feed_start_ = pos_;
+    }
     if (!feed_started_) {
       feed_started_ = true;
       first_feed_start_ = pos_;
@@ -858,17 +871,59 @@ GcodeProgram read_gcode(std::string_view text, std::string filename,
   r.run();
   if (r.segments.empty()) no_feed_moves(r);
   GcodeProgram out;
-  out.contour.segments = std::move(r.segments);
-  out.contour.origins = std::move(r.origins);
-  out.contour.source = r.file();
-  geometry::validate_closed(out.contour);
-  out.curves = std::move(r.curves);
   out.notes = std::move(r.notes);
   out.inch = r.inch;
-  out.notes.push_back(fmt::format("contour: {} elements, {}, enclosing {:.1f} mm^2",
-                                  out.contour.segments.size(),
-                                  out.contour.is_ccw() ? "counter-clockwise" : "clockwise",
-                                  std::abs(out.contour.signed_area_mm2())));
+  if (r.contour_starts.size() == 1) {
+    out.contour.segments = std::move(r.segments);
+    out.contour.origins = std::move(r.origins);
+    out.contour.source = r.file();
+    geometry::validate_closed(out.contour);
+    out.curves = std::move(r.curves);
+    out.notes.push_back(fmt::format("contour: {} elements, {}, enclosing {:.1f} mm^2",
+                                    out.contour.segments.size(),
+                                    out.contour.is_ccw() ? "counter-clockwise" : "clockwise",
+                                    std::abs(out.contour.signed_area_mm2())));
+    out.contours.push_back({out.contour, out.curves, ContourKind::part, -1});
+    return out;
+  }
+  // several contours: split, classify, and keep the first part as `contour`
+  r.contour_starts.push_back(r.segments.size());
+  for (std::size_t k = 0; k + 1 < r.contour_starts.size(); ++k) {
+    const std::size_t a = r.contour_starts[k], b = r.contour_starts[k + 1];
+    PartContour pc;
+    pc.contour.source = r.file();
+    pc.contour.segments.assign(r.segments.begin() + static_cast<std::ptrdiff_t>(a),
+                               r.segments.begin() + static_cast<std::ptrdiff_t>(b));
+    pc.contour.origins.assign(r.origins.begin() + static_cast<std::ptrdiff_t>(a),
+                              r.origins.begin() + static_cast<std::ptrdiff_t>(b));
+    for (geometry::CurveSpan span : r.curves)
+      if (span.first_segment >= a && span.first_segment < b) {
+        span.first_segment -= a;
+        span.last_segment -= a;
+        pc.curves.push_back(span);
+      }
+    out.contours.push_back(std::move(pc));
+  }
+  classify_contours(out.contours);
+  std::size_t parts = 0;
+  for (const PartContour& pc : out.contours) parts += pc.kind == ContourKind::part ? 1 : 0;
+  out.notes.push_back(fmt::format("{} contours: {} part{}, {} hole{}", out.contours.size(), parts,
+                                  parts == 1 ? "" : "s", out.contours.size() - parts,
+                                  out.contours.size() - parts == 1 ? "" : "s"));
+  for (std::size_t k = 0; k < out.contours.size(); ++k) {
+    const PartContour& pc = out.contours[k];
+    out.notes.push_back(fmt::format(
+        "contour {} (line {}): {}{}, {} elements, {}, enclosing {:.1f} mm^2", k + 1,
+        pc.contour.location_of(0).line, to_string(pc.kind),
+        pc.parent >= 0 ? fmt::format(" of contour {}", pc.parent + 1) : std::string(),
+        pc.contour.segments.size(), pc.contour.is_ccw() ? "counter-clockwise" : "clockwise",
+        std::abs(pc.contour.signed_area_mm2())));
+  }
+  const auto first_part = std::find_if(out.contours.begin(), out.contours.end(), [](const PartContour& pc) {
+    return pc.kind == ContourKind::part;
+  });
+  out.contour = first_part->contour;
+  out.curves = first_part->curves;
   return out;
 }
 

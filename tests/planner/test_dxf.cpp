@@ -231,13 +231,18 @@ TEST_CASE("unknown entities are ignored with a note", "[planner][dxf]") {
   CHECK(has_note(d.notes, "ignored entities: 1 HATCH, 1 INSERT, 1 TEXT (block references are not expanded)"));
 }
 
-TEST_CASE("of several loops the largest is the part, unless told otherwise", "[planner][dxf]") {
+TEST_CASE("several loops are all read, the largest as the contour, unless one is chosen", "[planner][dxf]") {
   const auto d = read_dxf_file(dxf_dir + "two_loops.dxf");
   CHECK(d.loop_count == 2);
   CHECK(std::abs(d.contour.signed_area_mm2()) == Approx(400.0 * 300.0));
-  CHECK(has_note(d.notes, "2 closed loops found; using the largest, the outer contour"));
-  CHECK(has_note(d.notes, "1 other ignored"));
+  CHECK(d.contours.size() == 2);
+  CHECK(has_note(d.notes, "2 closed loops: 1 part, 1 hole"));
   DxfOptions o;
+  o.contour_index = 0;
+  const auto outer = read_dxf_file(dxf_dir + "two_loops.dxf", o);
+  CHECK(outer.contours.size() == 1);
+  CHECK(has_note(outer.notes, "2 closed loops found; using loop 0 by decreasing area"));
+  CHECK(has_note(outer.notes, "1 other ignored"));
   o.contour_index = 1;
   const auto hole = read_dxf_file(dxf_dir + "two_loops.dxf", o);
   CHECK(std::abs(hole.contour.signed_area_mm2()) == Approx(geometry::pi * 2500.0));

@@ -382,8 +382,8 @@ TEST_CASE("malformed G-code gets one clear error with file:line:column", "[plann
        "intersects itself"},
       {"rapid inside the contour", pre + "G1 X10\nG0 X20\nG1 Y10\n", "bad.ngc:3:1:",
        "rapid move (G0) inside the contour"},
-      {"second contour after the retract", pre + rectangle_moves + "G0 X200\nG1 X300\n",
-       "bad.ngc:7:1:", "more than one contour"},
+      {"second contour after the retract that does not close", pre + rectangle_moves + "G0 X200\nG1 X300\n",
+       "bad.ngc:7:1:", "open"},
   };
   for (const auto& bad : cases) {
     INFO(bad.name);

@@ -10,9 +10,12 @@
 // (B-spline or NURBS from control points and knots, fitted with biarcs).
 // Everything else (TEXT, HATCH, INSERT, DIMENSION, ...) is ignored with a note.
 // The entities are chained end to end into closed loops (reversed where
-// needed); the loop with the largest area is the part, unless options say.
+// needed). By default every loop is kept and classified by nesting (a part
+// and its holes, or several parts: planner/contours.hpp); contour_index picks
+// one loop instead.
 #include <glassgrind/geometry/biarc.hpp>
 #include <glassgrind/geometry/contour.hpp>
+#include <glassgrind/planner/contours.hpp>
 
 #include <cstdint>
 #include <filesystem>
@@ -56,8 +59,9 @@ inline constexpr long dxf_curve_evaluation_budget = 1'000'000;
 struct DxfOptions {
   std::string layer;  ///< only entities on this layer (case-insensitive); empty: all layers
   double chain_tolerance_mm = dxf_chain_tolerance_mm;  ///< end points this close meet
-  /// Which closed loop is the part: -1 = the one with the largest area (the
-  /// outer contour); otherwise an index into the loops sorted by decreasing area.
+  /// Which closed loops to read: -1 = all of them (DxfDrawing::contours,
+  /// classified by nesting); otherwise only this one, an index into the loops
+  /// sorted by decreasing area.
   int contour_index = -1;
   /// Largest distance between a SPLINE or ELLIPSE and its fitted arcs (mm).
   double curve_tolerance_mm = geometry::biarc_tolerance_mm;
@@ -76,10 +80,14 @@ struct DxfOptions {
 struct DxfDrawing {
   /// Closed, validated loop (geometry::validate_closed) in mm, in the
   /// direction the chaining found (see contour.is_ccw()); origins hold the
-  /// line of each element's entity (column 0), source the file name.
+  /// line of each element's entity (column 0), source the file name. The
+  /// largest loop, or the one contour_index picks.
   geometry::Contour contour;
-  /// The contour segments fitted to each SPLINE or ELLIPSE, in order.
+  /// The contour segments fitted to each SPLINE or ELLIPSE, in order (of `contour`).
   std::vector<geometry::CurveSpan> curves;
+  /// Every loop read, classified, in drawing order (by the first line of its
+  /// entities); just `contour` when contour_index picks one or there is one.
+  std::vector<PartContour> contours;
   /// Units, ignored entities, how many loops were found and which was used.
   std::vector<std::string> notes;
   std::size_t loop_count = 0;  ///< closed loops found in the drawing
@@ -96,7 +104,8 @@ struct DxfDrawing {
 /// an unsupported $INSUNITS; no usable entities (on the layer); an entity out
 /// of the XY plane or degenerate (zero radius, bad spline); an open chain
 /// (naming the gap and where it is); branching chains; contour_index out of
-/// range; and a loop that fails geometry::validate_closed.
+/// range; a loop that fails geometry::validate_closed; and (all loops read)
+/// loops that cross or touch, or an island in a hole (classify_contours).
 DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOptions& options = {});
 
 /// read_dxf on a file's contents. Throws Error also if the file cannot be

@@ -35,11 +35,16 @@
 //
 // Rapid moves: a G0 before the first feed move positions the wheel. Once feed
 // moves have started, a G0 is accepted only after the contour has closed (the
-// final retract); later G0s are ignored and any later feed move is an error
-// (a second contour). A G0 that interrupts the contour is an error.
+// retract); a G0 that interrupts the contour is an error. Several contours
+// (a part and its holes, or several parts): after a contour closes, a G0, a
+// G28/G30 or a feed move of Z alone (a lift) leaves it, and the next feed
+// move in X/Y starts another contour. The contours are classified by nesting
+// (planner/contours.hpp): crossing or touching contours and islands in holes
+// are refused at the later contour's first move.
 #include <glassgrind/geometry/biarc.hpp>
 #include <glassgrind/geometry/contour.hpp>
 #include <glassgrind/geometry/file.hpp>
+#include <glassgrind/planner/contours.hpp>
 #include <glassgrind/planner/toolpath.hpp>
 
 #include <cstdint>
@@ -106,10 +111,15 @@ struct GcodeReadOptions {
 struct GcodeProgram {
   /// Closed, validated loop (geometry::validate_closed), in the program's own
   /// direction (see contour.is_ccw()); origins hold each element's line and
-  /// column, source the file name. Splines appear as their fitted arcs.
+  /// column, source the file name. Splines appear as their fitted arcs. With
+  /// several contours: the first part (outer contour) in program order.
   geometry::Contour contour;
-  /// The contour segments that came from each G5/G5.1 block, in order.
+  /// The contour segments that came from each G5/G5.1 block, in order (of
+  /// `contour`).
   std::vector<geometry::CurveSpan> curves;
+  /// Every contour of the program in program order, classified (one, equal
+  /// to `contour`, for a single-contour program).
+  std::vector<PartContour> contours;
   /// What the reader decided silently: ignored words, dropped zero-length
   /// moves, unit conversion, spline fits, the final retract, orientation.
   std::vector<std::string> notes;
@@ -133,9 +143,10 @@ struct GcodePath {
 /// error, unsupported code, inconsistent arc, G41/G42, a Z (or other axis)
 /// change during a move in X/Y, an expression error (division by zero, a
 /// function outside its domain, an undefined named parameter, ...), a tool
-/// change or a rapid move inside the contour, an empty program, and for a
+/// change or a rapid move inside the contour, an empty program, for a
 /// contour that does not close within geometry::closure_tolerance_mm or
-/// intersects itself.
+/// intersects itself, and for contours that cross or touch each other or an
+/// island in a hole (classify_contours).
 GcodeProgram read_gcode(std::string_view text, std::string filename,
                         const GcodeReadOptions& options = {});
 
@@ -175,7 +186,10 @@ inline constexpr int max_write_decimals = 9;
 /// arcs. F (mm/min) is each move's planned peak speed × 60 (its speed limit
 /// where no profile was planned), written when it changes. Each transition
 /// is bracketed by "(corner N: ...)" and "(end corner N)" comments; an exact
-/// stop is a "G4 P0". Ends with M2. Reading it back with read_gcode_path gives
+/// stop is a "G4 P0". A path of several contours (plan_contours) names each
+/// in a "(contour N: ...)" comment where its moves start, and its rapid moves
+/// are G0 (the next feed move repeats F). Ends with M2. Reading it back with
+/// read_gcode_path gives
 /// the same path within 1e-4 mm for decimals ≥ 4.
 /// Throws Error if the options are invalid, the path is empty, a move has no
 /// positive speed, or consecutive moves do not join within
