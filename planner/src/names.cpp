@@ -36,6 +36,7 @@ std::string_view to_string(MoveRole r) {
     case MoveRole::extend_in: return "extend-in";
     case MoveRole::extend_out: return "extend-out";
     case MoveRole::lead_out: return "lead-out";
+    case MoveRole::rapid: return "rapid";
   }
   return "?";
 }
@@ -49,6 +50,7 @@ std::string_view to_string(Phase p) {
     case Phase::accelerate: return "accelerate";
     case Phase::leave: return "leave";
     case Phase::lead_out: return "lead-out";
+    case Phase::rapid: return "rapid";
   }
   return "?";
 }

@@ -43,6 +43,16 @@ AccelModel parse_accel_model(std::string_view t, SourceLocation where) {
   throw Error(fmt::format("unknown acceleration model '{}': expected paper or axis", t), where);
 }
 
+std::string_view to_string(ContourOrder o) {
+  return o == ContourOrder::holes_first ? "holes-first" : "program";
+}
+
+ContourOrder parse_contour_order(std::string_view t, SourceLocation where) {
+  if (t == "holes-first") return ContourOrder::holes_first;
+  if (t == "program") return ContourOrder::program;
+  throw Error(fmt::format("unknown contour order '{}': expected holes-first or program", t), where);
+}
+
 std::string_view to_string(FeedProfile f) {
   return f == FeedProfile::trapezoid ? "trapezoid" : "s-curve";
 }

@@ -324,14 +324,21 @@ Segment offset_right(const Segment& seg, double dist, const SourceLocation& wher
 }
 
 ToolPath plan(const Contour& part_in, const PlanParams& params) {
+  return plan_loop(part_in, params, ContourKind::part);
+}
+
+ToolPath plan_loop(const Contour& part_in, const PlanParams& params, ContourKind kind) {
   params.validate();
   Contour part = part_in;
   geometry::validate_closed(part);
   const bool ccw = part.is_ccw();
-  const Contour work = ccw ? part : part.reversed();
+  // `work` has the glass on its left: a part counter-clockwise, a hole
+  // clockwise; `as_given` when that is the program's own direction
+  const bool as_given = kind == ContourKind::hole ? !ccw : ccw;
+  const Contour work = as_given ? part : part.reversed();
   const std::size_t n = work.segments.size();
   auto source_index = [&](std::size_t i) {
-    return static_cast<int>(ccw ? i : n - 1 - i);
+    return static_cast<int>(as_given ? i : n - 1 - i);
   };
   auto where = [&](std::size_t i) { return part.location_of(static_cast<std::size_t>(source_index(i))); };
   const double rt = params.wheel.radius_mm;
@@ -486,11 +493,12 @@ ToolPath plan(const Contour& part_in, const PlanParams& params) {
     }
   }
 
-  // 6. a clockwise part is ground clockwise: the same path reversed. What sat
+  // 6. a clockwise part (a counter-clockwise hole) is ground in its own
+  //    direction: the same path reversed. What sat
   //    at the start of a move (an entry cap) now sits at the start of the move
   //    after it; what sat at its end (a stop, a concave corner) at the end of
   //    the move before it.
-  if (!ccw) {
+  if (!as_given) {
     std::reverse(moves.begin(), moves.end());
     std::reverse(anchor.begin(), anchor.end());
     const std::size_t m = moves.size();

@@ -397,7 +397,7 @@ TEST_CASE("every program of the corpus is read and planned without an error",
     CHECK((hi - lo).maxCoeff() >= 100.0);
     CHECK((hi - lo).maxCoeff() <= 3000.0);
     CHECK(std::abs(prog.contour.signed_area_mm2()) > 1e4);
-    const ToolPath path = plan(prog.contour, PlanParams{});
+    const ToolPath path = prog.contours.size() > 1 ? plan_contours(prog.contours, PlanParams{}) : plan(prog.contour, PlanParams{});
     CHECK_FALSE(path.moves.empty());
     extensions.push_back(f.extension().string());
   }

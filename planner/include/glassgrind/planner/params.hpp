@@ -34,6 +34,15 @@ std::string_view to_string(FeedProfile f);
 /// Parses "trapezoid" or "s-curve"; throws Error otherwise.
 FeedProfile parse_feed_profile(std::string_view text, SourceLocation where = {});
 
+/// In which order a program with several contours is ground.
+enum class ContourOrder {
+  holes_first,  ///< each part's holes (in program order), then the part; parts in program order (default)
+  program,      ///< the order of the program (or drawing)
+};
+std::string_view to_string(ContourOrder o);
+/// Parses "holes-first" or "program"; throws Error otherwise.
+ContourOrder parse_contour_order(std::string_view text, SourceLocation where = {});
+
 /// Upper bounds of the parameters. No edge-grinding machine comes near them,
 /// and beyond them the planner's arithmetic would overflow or lose every
 /// digit; validate() refuses larger values, and so do the scenario and CLI
@@ -85,6 +94,9 @@ struct PlannerOptions {
   /// Fraction of the available angle (π/2 − φ) that θ1 may take when the
   /// paper's construction has no solution (the fallback, see four_arc.hpp).
   double fallback_theta1_fraction = 0.5;
+  /// Several contours: the order they are ground in (see docs/design.md,
+  /// "Several contours").
+  ContourOrder contour_order = ContourOrder::holes_first;
   void validate() const;
 };
 

@@ -40,6 +40,33 @@ geometry::Segment offset_right(const geometry::Segment& seg, double distance_mm,
 /// corner or arc, or a corner cannot be served.
 ToolPath plan(const geometry::Contour& part, const PlanParams& params);
 
+/// plan() for one contour of kind `kind`: a part as plan() does; a hole with
+/// the glass outside it, so the wheel runs inside, offset by R_T towards the
+/// hole's centre (its corners are concave to the glass where a part's would be
+/// convex), the lead-in and lead-out from inside the hole. Either is ground
+/// in the contour's own direction.
+ToolPath plan_loop(const geometry::Contour& contour, const PlanParams& params, ContourKind kind);
+
+/// Smallest clearance the wheel must keep (mm) from every contour other than
+/// the one it grinds, and inside a hole from the hole itself, below R_T: more
+/// than rounding, far less than any stock.
+inline constexpr double wheel_clearance_tolerance_mm = 1e-3;
+
+/// Plans the wheel-centre path for several contours (a part and its holes,
+/// several parts): each by plan_loop with the wheel on its side, in
+/// params.planner.contour_order, each with its lead-in and lead-out, joined
+/// by MoveRole::rapid moves (the wheel lifted: nothing is ground) that stop at
+/// both ends; corners numbered through the whole path; then the feed plan.
+/// A hole's lead-in is shortened (halved until it fits) where the hole leaves
+/// no room for it. One contour gives plan()'s moves and corners unchanged.
+/// Throws Error: at the hole's first move if the wheel cannot enter a hole
+/// (an arc of it smaller than R_T, its inward offset empty or crossing
+/// itself, the wheel closer than R_T − wheel_clearance_tolerance_mm to the
+/// hole anywhere), and at the first move of a contour whose wheel path would
+/// grind another contour (comes within R_T − wheel_clearance_tolerance_mm of
+/// it); for no contours; and as plan() does.
+ToolPath plan_contours(const std::vector<PartContour>& contours, const PlanParams& params);
+
 /// The feed plan with look-ahead: junction speeds limited by both moves, by
 /// exact stops and by what acc/dec at params.path_accel_mm_per_s2() can reach
 /// over the moves ahead and behind; then one trapezoidal profile per move.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 #include <glassgrind/geometry/contour.hpp>
+#include <glassgrind/planner/contours.hpp>
 #include <glassgrind/planner/params.hpp>
 
 #include <array>
@@ -29,11 +30,12 @@ enum class MoveRole {
   extend_in, ///< extend: line from A to P
   extend_out,///< extend: line from P to E
   lead_out,  ///< radial retreat after the loop
+  rapid,     ///< non-grinding move between two contours (the wheel lifted clear of the glass)
 };
 std::string_view to_string(MoveRole r);
 
 /// The kinematic phase of a point of the path.
-enum class Phase { lead_in, approach, decelerate, constant, accelerate, leave, lead_out };
+enum class Phase { lead_in, approach, decelerate, constant, accelerate, leave, lead_out, rapid };
 std::string_view to_string(Phase p);
 
 /// The speed law at one instant of a move (local time).
@@ -147,6 +149,7 @@ struct Move {
   MoveRole role = MoveRole::edge;
   int corner = -1;          ///< index into ToolPath::corners, -1 if none
   int source_segment = -1;  ///< contour element this move compensates, -1 if none
+  int contour = 0;          ///< index into ToolPath::contours (0 with a single contour); a rapid: the contour it goes to
   double v_limit_mm_per_s = 0.0;  ///< cap: v_max, centripetal limit, v_trans
   bool stop_at_end = false;       ///< exact stop (non-tangent joint) at the end
   /// Speed cap at the start of the move (mm/s): the four-arc approach speed at
@@ -158,6 +161,7 @@ struct Move {
 /// Everything the planner decided about one joint of the contour.
 struct CornerRecord {
   int id = 0;  ///< 1-based corner number in path order
+  int contour = 0;  ///< index into ToolPath::contours of the contour it belongs to (0 with one)
   Convexity convexity = Convexity::convex;
   JointKind kind = JointKind::line_line;
   Strategy strategy = Strategy::four_arc;
@@ -189,6 +193,22 @@ struct CornerRecord {
   int joint_move = -1;  ///< the move ending at the corner joint (concave) or the first transition move
 };
 
+/// One contour of a path with several (plan_contours), in grinding order.
+struct ContourRecord {
+  int id = 0;            ///< 1-based number in grinding order
+  int program_index = 0; ///< 0-based index among the program's contours (program order)
+  ContourKind kind = ContourKind::part;  ///< part boundary (wheel outside) or hole (wheel inside)
+  int parent = -1;       ///< a hole: program_index of its part; -1 for a part
+  geometry::Contour contour;  ///< the contour as read (its own direction), with origins
+  bool ccw = true;       ///< direction of travel around it (its own)
+  int first_move = -1;   ///< its first move (the lead-in if any), index into ToolPath::moves
+  int last_move = -1;    ///< its last move (the lead-out if any), inclusive
+  int first_corner = -1; ///< its first corner, index into ToolPath::corners; -1 if none
+  int corner_count = 0;  ///< number of its corners (consecutive from first_corner)
+  double lead_in_mm = 0.0;  ///< the lead-in and lead-out length used (a hole's may be shortened)
+  std::string note;      ///< what was decided (a shortened lead-in)
+};
+
 /// The planned wheel-centre path: G1-continuous apart from lead-in/out and
 /// exact stops, each move tagged with its corner and role.
 struct ToolPath {
@@ -200,6 +220,9 @@ struct ToolPath {
   /// S-curve only: the joints whose speed the curvature jump limited, in
   /// path order; always empty with the trapezoid.
   std::vector<CurvatureLimit> curvature_limits;
+  /// plan_contours: every contour, in grinding order, joined by rapid moves;
+  /// empty from plan() (one contour: `part`).
+  std::vector<ContourRecord> contours;
   /// Total path length, mm.
   double length_mm() const;
   /// Total planned time, s.
