@@ -126,6 +126,7 @@ std::string write_gcode(const ToolPath& path, const WriteOptions& options) {
   const PlanParams& p = path.params;
 
   std::map<int, std::size_t> opens, closes;  // move index -> corner index
+  std::map<int, std::size_t> contour_starts;  // move index -> contour index
   for (std::size_t k = 0; k < path.corners.size(); ++k) {
     const CornerRecord& c = path.corners[k];
     if (c.first_move >= 0 && c.last_move >= c.first_move) {
@@ -133,6 +134,9 @@ std::string write_gcode(const ToolPath& path, const WriteOptions& options) {
       closes.emplace(c.last_move, k);
     }
   }
+
+  for (std::size_t k = 0; k < path.contours.size(); ++k)
+    contour_starts.emplace(path.contours[k].first_move, k);
 
   std::string out;
   const std::string source = !options.source.empty() ? options.source
@@ -157,6 +161,9 @@ std::string write_gcode(const ToolPath& path, const WriteOptions& options) {
                            "{}",
                            path.moves.size(), path.corners.size(), path.length_mm(),
                            path.duration_s(), path.part_ccw ? "counter-clockwise" : "clockwise"));
+  if (!path.contours.empty())
+    comment(out, fmt::format("contours: {}, ground in {} order; rapids (G0) between them",
+                             path.contours.size(), to_string(p.planner.contour_order)));
   if (!options.header_comment.empty()) {
     std::size_t start = 0;
     for (;;) {
@@ -180,6 +187,15 @@ std::string write_gcode(const ToolPath& path, const WriteOptions& options) {
   for (std::size_t i = 0; i < path.moves.size(); ++i) {
     const Move& m = path.moves[i];
     const Segment& s = m.seg;
+    if (const auto it = contour_starts.find(static_cast<int>(i)); it != contour_starts.end()) {
+      const ContourRecord& c = path.contours[it->second];
+      comment(out, fmt::format("contour {}: {}{} from line {}, {}, {} corners", c.id,
+                               to_string(c.kind),
+                               c.parent >= 0 ? fmt::format(" of program contour {}", c.parent + 1)
+                                             : std::string(),
+                               c.contour.location_of(0).line,
+                               c.ccw ? "counter-clockwise" : "clockwise", c.corner_count));
+    }
     if (const auto it = opens.find(static_cast<int>(i)); it != opens.end())
       comment(out, corner_comment(path.corners[it->second], p, dec));
     const double gap = (s.start - exact_end).norm();
@@ -198,7 +214,11 @@ std::string write_gcode(const ToolPath& path, const WriteOptions& options) {
         s.is_arc() && (full_circle || end_written != written) &&
         std::abs(s.center.x() - written.x()) < max_gcode_number &&
         std::abs(s.center.y() - written.y()) < max_gcode_number;
-    if (arc_representable) {
+    if (m.role == MoveRole::rapid) {
+      // between contours: the wheel lifts clear of the glass (no feed word)
+      out += fmt::format("G0 X{} Y{}\n", ex.text, ey.text);
+      current_feed.clear();
+    } else if (arc_representable) {
       const Number ci = number(s.center.x() - written.x(), dec);
       const Number cj = number(s.center.y() - written.y(), dec);
       out += fmt::format("{} X{} Y{} I{} J{}{}\n", s.ccw() ? "G3" : "G2", ex.text, ey.text, ci.text,

@@ -6,6 +6,7 @@
 // PATH.
 #include <glassgrind/geometry/file.hpp>
 #include <glassgrind/planner/gcode.hpp>
+#include <glassgrind/planner/plan.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -17,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -263,4 +265,163 @@ TEST_CASE("what rs274 refuses in an expression the reader refuses too, at the co
     CHECK(run.exit_code != 0);
   }
   fs::remove_all(dir);
+}
+
+// ── Several contours under cutter compensation ─────────────────────────────
+// The pivot strategy's wheel path is what rs274 makes of the part program
+// under G41/G42 (an arc about each convex corner, the offset elements
+// intersected at concave ones): each contour is written as a compensated
+// program from its grinding start (the middle of its longest line, where the
+// planner's lead-in arrives), entered along that line so the entry move ends
+// on the offset path, with G42.1 where the wheel is right of the travel
+// (outside a counter-clockwise part, inside a clockwise hole) and G41.1
+// otherwise, D = 2 R_T. rs274's moves between the entry and the exit must
+// lie on the planner's moves between its lead-in and lead-out, and the other
+// way round, within oracle_tolerance_mm.
+
+namespace {
+
+/// Distance from p to the nearest of segs.
+double distance_to(const std::vector<geometry::Segment>& segs, const Vec2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& s : segs) best = std::min(best, s.distance_to(p));
+  return best;
+}
+
+/// Largest distance from the points of a (every 0.5 mm and the ends) to b.
+double one_sided(const std::vector<geometry::Segment>& a, const std::vector<geometry::Segment>& b) {
+  double worst = 0.0;
+  for (const auto& s : a) {
+    const int n = std::max(1, static_cast<int>(std::ceil(s.length_mm() / 0.5)));
+    for (int k = 0; k <= n; ++k) worst = std::max(worst, distance_to(b, s.point_at(s.length_mm() * k / n)));
+  }
+  return worst;
+}
+
+std::string xy(const Vec2& p) { return fmt::format("X{:.6f} Y{:.6f}", p.x(), p.y()); }
+
+std::string move_text(const geometry::Segment& s) {
+  if (s.is_line()) return fmt::format("G1 {}\n", xy(s.end));
+  const Vec2 ij = s.center - s.start;
+  return fmt::format("{} {} I{:.6f} J{:.6f}\n", s.ccw() ? "G3" : "G2", xy(s.end), ij.x(), ij.y());
+}
+
+/// The compensated program of a planned path's contours (see above).
+std::string compensated_program(const ToolPath& path) {
+  const double rt = path.params.wheel.radius_mm;
+  std::string out = "G21 G90 G17 G40\n";
+  for (const ContourRecord& c : path.contours) {
+    const Move& lead = path.moves[static_cast<std::size_t>(c.first_move)];
+    REQUIRE(lead.role == MoveRole::lead_in);
+    const Vec2 outward = (lead.seg.start - lead.seg.end).normalized();
+    const Vec2 mid = lead.seg.end - rt * outward;
+    const auto& segs = c.contour.segments;
+    std::size_t at = 0;
+    while (at < segs.size() && !(segs[at].is_line() && segs[at].distance_to(mid) < 1e-9)) ++at;
+    REQUIRE(at < segs.size());
+    const Vec2 t = segs[at].start_tangent();
+    out += fmt::format("G0 {}\n", xy(mid - 3.0 * rt * t));  // rs274 wants an entry longer than R_T
+    const bool right = (c.kind == ContourKind::part) == c.ccw;
+    out += fmt::format("{} D{}\n", right ? "G42.1" : "G41.1", 2.0 * rt);
+    out += fmt::format("G1 {} F1000\n", xy(mid));
+    out += move_text(geometry::Segment::line(mid, segs[at].end));
+    for (std::size_t k = 1; k < segs.size(); ++k) out += move_text(segs[(at + k) % segs.size()]);
+    out += move_text(geometry::Segment::line(segs[at].start, mid));
+    out += "G40\n";
+    out += fmt::format("G1 {}\n", xy(mid + 50.0 * outward));
+  }
+  out += "M2\n";
+  return out;
+}
+
+/// rs274's compensated moves of each contour: the feed moves between the
+/// entry (the first after a traverse) and the exit (the last before the next
+/// traverse or the end).
+std::vector<std::vector<geometry::Segment>> rs274_contours(const std::string& output) {
+  std::vector<std::vector<geometry::Segment>> out;
+  std::vector<geometry::Segment> cur;
+  Vec2 pos = Vec2::Zero();
+  std::stringstream ss(output);
+  std::string line;
+  auto flush = [&] {
+    if (cur.size() >= 2) {
+      cur.erase(cur.begin());  // the entry
+      cur.pop_back();          // the exit
+      out.push_back(cur);
+    }
+    cur.clear();
+  };
+  while (std::getline(ss, line)) {
+    for (const char* call : {"STRAIGHT_TRAVERSE(", "STRAIGHT_FEED(", "ARC_FEED("}) {
+      const std::size_t a = line.find(call);
+      if (a == std::string::npos) continue;
+      const std::vector<double> v = numbers_in(line, a + std::string(call).size() - 1);
+      const Vec2 end(v[0], v[1]);
+      const std::string c = call;
+      if (c == "STRAIGHT_TRAVERSE(") {
+        flush();
+      } else if (c == "STRAIGHT_FEED(") {
+        if ((end - pos).norm() > 1e-9) cur.push_back(geometry::Segment::line(pos, end));
+      } else {
+        const Vec2 centre(v[2], v[3]);
+        const double r = (pos - centre).norm();
+        double sweep = geometry::signed_angle(pos - centre, end - centre);
+        if (v[4] > 0 && sweep <= 0) sweep += geometry::two_pi;
+        if (v[4] < 0 && sweep >= 0) sweep -= geometry::two_pi;
+        geometry::Segment s = geometry::Segment::arc(centre, r, geometry::angle_of(pos - centre), sweep);
+        s.start = pos;
+        s.end = end;
+        cur.push_back(s);
+      }
+      pos = end;
+    }
+  }
+  flush();
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the pivot strategy's path of each contour is rs274's G41/G42 path, holes and several "
+          "parts too",
+          "[planner][gcode][oracle][contours]") {
+  const std::string rs274 = find_rs274();
+  if (rs274.empty()) {
+    WARN("rs274 (LinuxCNC, Debian package linuxcnc-uspace) is not on PATH: oracle skipped");
+    return;
+  }
+  const fs::path dir = fs::temp_directory_path() / fmt::format("glassgrind-comp-{}", ::getpid());
+  fs::create_directories(dir);
+  double worst = 0.0;
+  for (const char* name : {"rectangle-with-hole.ngc", "countertop-sink.ngc", "two-parts-one-sheet.ngc"}) {
+    INFO(name);
+    const GcodeProgram prog = read_gcode_file(gcode_dir / "corpus" / name);
+    REQUIRE(prog.contours.size() == 2);
+    PlanParams params;
+    params.planner.strategy = Strategy::pivot;
+    const ToolPath path = plan_contours(prog.contours, params);
+    const fs::path f = dir / name;
+    std::ofstream(f) << compensated_program(path);
+    const Rs274Run run = run_rs274(rs274, f);
+    INFO(run.output);
+    REQUIRE(run.exit_code == 0);
+    const auto theirs = rs274_contours(run.output);
+    REQUIRE(theirs.size() == path.contours.size());
+    for (std::size_t k = 0; k < theirs.size(); ++k) {
+      const ContourRecord& c = path.contours[k];
+      INFO(fmt::format("contour {} ({})", c.id, to_string(c.kind)));
+      std::vector<geometry::Segment> ours;
+      for (int i = c.first_move; i <= c.last_move; ++i) {
+        const Move& m = path.moves[static_cast<std::size_t>(i)];
+        if (m.role != MoveRole::lead_in && m.role != MoveRole::lead_out) ours.push_back(m.seg);
+      }
+      const double d = std::max(one_sided(ours, theirs[k]), one_sided(theirs[k], ours));
+      CHECK(d <= oracle_tolerance_mm);
+      worst = std::max(worst, d);
+    }
+  }
+  fs::remove_all(dir);
+  WARN(fmt::format("compensation oracle: 3 multi-contour programs, largest distance between the "
+                   "pivot path and rs274's G41/G42 path {:.6f} mm",
+                   worst));
 }
