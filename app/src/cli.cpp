@@ -36,7 +36,8 @@ namespace {
 /// acceleration model.
 struct PlanOptions {
   ParamOverrides keys;
-  std::string strategy, accel_model, feed_profile;
+  std::string strategy, accel_model, feed_profile, contour_order;
+  CLI::Option* contour_order_option = nullptr;
   CLI::Option* strategy_option = nullptr;
   CLI::Option* accel_model_option = nullptr;
   CLI::Option* feed_profile_option = nullptr;
@@ -59,6 +60,10 @@ struct PlanOptions {
                        "--jerk-x-mm-per-s3 and --jerk-y-mm-per-s3); scenario key machine.feed_profile, default "
                        "trapezoid")
             ->check(CLI::IsMember({"trapezoid", "s-curve"}));
+    contour_order_option = cmd.add_option(fmt::format("--{}", contour_order_key.flag), contour_order,
+                                          fmt::format("{}; scenario key {}.{}", contour_order_key.help,
+                                                      contour_order_key.section, contour_order_key.key))
+                               ->check(CLI::IsMember({"holes-first", "program"}));
   }
   /// Overrides p with the options given on the command line, and validates.
   void apply(planner::PlanParams& p) const {
@@ -68,6 +73,8 @@ struct PlanOptions {
       p.planner.accel_model = planner::parse_accel_model(accel_model);
     if (feed_profile_option && feed_profile_option->count() > 0)
       p.machine.feed_profile = planner::parse_feed_profile(feed_profile);
+    if (contour_order_option && contour_order_option->count() > 0)
+      p.planner.contour_order = planner::parse_contour_order(contour_order);
     p.validate();
   }
 };
@@ -462,7 +469,7 @@ int run_cli(int argc, char** argv) {
     plan_verbosity.notes(part.notes);
     plan_verbosity.detail(fmt::format("read {}: {} segments", source_name, part.contour.segments.size()));
     const auto t0 = std::chrono::steady_clock::now();
-    const planner::ToolPath path = planner::plan(part.contour, params);
+    const planner::ToolPath path = plan_part(part, params);
     plan_verbosity.detail(fmt::format("planned in {:.3f} s", seconds_since(t0)));
     if (plan_json_out)
       table_out << plan_json(path).dump(2) << "\n";

@@ -134,7 +134,7 @@ double get_num(const Field& f, const char* key) {
 }
 
 bool is_edge_phase(planner::Phase p) {
-  return p != planner::Phase::lead_in && p != planner::Phase::lead_out;
+  return p != planner::Phase::lead_in && p != planner::Phase::lead_out && p != planner::Phase::rapid;
 }
 
 json segment_json(const geometry::Segment& s) {
@@ -209,11 +209,12 @@ Enum parse_enum(const Field& f, const Enum (&values)[N], const char* what) {
 constexpr planner::MoveRole all_roles[] = {
     planner::MoveRole::lead_in, planner::MoveRole::edge, planner::MoveRole::ab, planner::MoveRole::bc,
     planner::MoveRole::cd, planner::MoveRole::de, planner::MoveRole::pivot, planner::MoveRole::extend_in,
-    planner::MoveRole::extend_out, planner::MoveRole::lead_out};
+    planner::MoveRole::extend_out, planner::MoveRole::lead_out, planner::MoveRole::rapid};
 constexpr planner::Phase all_phases[] = {planner::Phase::lead_in, planner::Phase::approach,
                                          planner::Phase::decelerate, planner::Phase::constant,
                                          planner::Phase::accelerate, planner::Phase::leave,
-                                         planner::Phase::lead_out};
+                                         planner::Phase::lead_out, planner::Phase::rapid};
+constexpr planner::ContourKind all_contour_kinds[] = {planner::ContourKind::part, planner::ContourKind::hole};
 constexpr planner::Convexity all_convexities[] = {planner::Convexity::tangent, planner::Convexity::convex,
                                                   planner::Convexity::concave};
 constexpr planner::JointKind all_kinds[] = {planner::JointKind::line_line, planner::JointKind::line_arc,
@@ -428,14 +429,62 @@ json violation_json(const sim::Violation& v) {
 
 }  // namespace
 
+/// report.json's contours: one entry per contour of a path with several,
+/// in grinding order, with its figures.
+json contours_json(const planner::ToolPath& path) {
+  json list = json::object();  // filed under the 1-based id, as the corners are
+  for (const planner::ContourRecord& c : path.contours) {
+    double length = 0.0, time = 0.0;
+    for (int i = c.first_move; i <= c.last_move; ++i) {
+      const planner::Move& m = path.moves[static_cast<std::size_t>(i)];
+      length += m.seg.length_mm();
+      time += m.profile.duration_s();
+    }
+    json segments = json::array();
+    for (const auto& seg : c.contour.segments) segments.push_back(segment_json(seg));
+    json lines = json::array();
+    for (const auto& o : c.contour.origins) lines.push_back(o.line);
+    int convex = 0;
+    for (int k = 0; k < c.corner_count; ++k)
+      convex += path.corners[static_cast<std::size_t>(c.first_corner + k)].convexity ==
+                        planner::Convexity::convex ? 1 : 0;
+    list[std::to_string(c.id)] = json{{"id", c.id},
+                    {"program_index", c.program_index},
+                    {"kind", planner::to_string(c.kind)},
+                    {"parent", c.parent},
+                    {"ccw", c.ccw},
+                    {"first_move", c.first_move},
+                    {"last_move", c.last_move},
+                    {"first_corner", c.first_corner},
+                    {"corner_count", c.corner_count},
+                    {"convex_corners", convex},
+                    {"lead_in_mm", c.lead_in_mm},
+                    {"path_length_mm", length},
+                    {"time_s", time},
+                    {"enclosed_area_mm2", std::abs(c.contour.signed_area_mm2())},
+                    {"note", c.note},
+                    {"source", c.contour.source},
+                    {"lines", lines},
+                    {"segments", segments}};
+  }
+  return {{"order", planner::to_string(path.params.planner.contour_order)},
+          {"count", path.contours.size()},
+          {"removal", "the first part's outer contour only (the engines do not grind holes yet)"},
+          {"list", list}};
+}
+
 json plan_json(const planner::ToolPath& path) {
   json corners = json::array();
   for (const auto& c : path.corners) corners.push_back(corner_json(c, nullptr, nullptr, nullptr));
-  return {{"params", params_json(path.params)},
-          {"corners", std::move(corners)},
-          {"length_mm", path.length_mm()},
-          {"moves", path.moves.size()},
-          {"cycle_time_s", path.duration_s()}};
+  if (!path.contours.empty())
+    for (std::size_t k = 0; k < path.corners.size(); ++k) corners[k]["contour"] = path.corners[k].contour + 1;
+  json out{{"params", params_json(path.params)},
+           {"corners", std::move(corners)},
+           {"length_mm", path.length_mm()},
+           {"moves", path.moves.size()},
+           {"cycle_time_s", path.duration_s()}};
+  if (!path.contours.empty()) out["contours"] = contours_json(path);
+  return out;
 }
 
 json run_json(const sim::RunResult& r) {
@@ -495,7 +544,13 @@ json run_json(const sim::RunResult& r) {
   json violations = json::array();
   for (const auto& v : k.violations) violations.push_back(violation_json(v));
   json moves = json::array();
-  for (const auto& m : r.path.moves) moves.push_back(move_json(m));
+  const bool several = !r.path.contours.empty();
+  for (const auto& m : r.path.moves) {
+    moves.push_back(move_json(m));
+    if (several) moves.back()["contour"] = m.contour;
+  }
+  if (several)
+    for (const auto& c : r.path.corners) corners[std::to_string(c.id)]["contour"] = c.contour + 1;
   json part = json::array();
   for (const auto& seg : r.path.part.segments) part.push_back(segment_json(seg));
 
@@ -550,6 +605,7 @@ json run_json(const sim::RunResult& r) {
            for (const auto& ring : r.shape.remaining_rings) rings.push_back(polygon(ring));
            return rings;
          }()}}}};
+  if (several) out["contours"] = contours_json(r.path);
   if (servo) {
     out["summary"]["max_contour_error_mm"] = r.max_contour_error_mm;
     out["summary"]["max_following_error_mm"] = r.max_following_error_mm;
@@ -618,6 +674,38 @@ detail::TableSource table_source(const Field& files, const std::string& key, con
   return src;
 }
 
+/// report.json's contours (contours_json) back into path.contours.
+void read_contours(const Field& cj, planner::ToolPath& path) {
+  path.params.planner.contour_order = planner::parse_contour_order(cj.at("order").string());
+  const auto list = cj.at("list").members();
+  for (const auto& [key, c] : list) {
+    planner::ContourRecord rec;
+    rec.id = c.at("id").integer(1, static_cast<long long>(list.size()), "a contour number");
+    if (key != std::to_string(rec.id)) c.at("id").fail(fmt::format("contour {} is filed under the key '{}'", rec.id, key));
+    rec.program_index = c.at("program_index").integer(0, 1 << 30, "a contour index");
+    rec.kind = parse_enum(c.at("kind"), all_contour_kinds, "contour kind");
+    rec.parent = c.at("parent").integer(-1, 1 << 30, "a contour index (-1: none)");
+    rec.ccw = c.at("ccw").boolean();
+    rec.first_move = c.at("first_move").integer(0, 1 << 30, "a move index");
+    rec.last_move = c.at("last_move").integer(rec.first_move, 1 << 30, "a move index");
+    rec.first_corner = c.at("first_corner").integer(-1, 1 << 30, "a corner index (-1: none)");
+    rec.corner_count = c.at("corner_count").integer(0, 1 << 30, "a corner count");
+    rec.lead_in_mm = c.at("lead_in_mm").number();
+    rec.note = c.at("note").string();
+    rec.contour.source = c.at("source").string();
+    for (const Field& seg : c.at("segments").elements()) rec.contour.segments.push_back(to_segment(seg));
+    for (const Field& line : c.at("lines").elements())
+      rec.contour.origins.push_back({line.integer(0, 1 << 30, "a line number"), 0});
+    if (!rec.contour.origins.empty() && rec.contour.origins.size() != rec.contour.segments.size())
+      c.at("lines").fail("one line per segment expected");
+    path.contours.push_back(std::move(rec));
+  }
+  std::sort(path.contours.begin(), path.contours.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  for (std::size_t k = 0; k < path.contours.size(); ++k)
+    if (path.contours[k].id != static_cast<int>(k) + 1)
+      cj.at("list").fail(fmt::format("contour {} is listed twice or missing", k + 1));
+}
+
 /// One run of report.json (runs.<name>) as far as report.json holds it;
 /// read_tables reads its tables.
 sim::RunResult read_run(const Field& rj) {
@@ -634,13 +722,26 @@ sim::RunResult read_run(const Field& rj) {
   const int n_moves = count_of(path, moves.size());
   const int n_corners = count_of(rj, corners.size());
   for (const Field& seg : segments) r.path.part.segments.push_back(to_segment(seg));
-  for (const Field& m : moves) r.path.moves.push_back(to_move(m, n_corners, n_segments));
+  if (rj.has("contours")) read_contours(rj.at("contours"), r.path);
+  for (const Field& m : moves) {
+    if (r.path.contours.empty()) {
+      r.path.moves.push_back(to_move(m, n_corners, n_segments));
+      continue;
+    }
+    // a move's source segment is one of its own contour's
+    const int c = m.at("contour").integer(0, static_cast<long>(r.path.contours.size()) - 1, "a contour index");
+    const planner::ContourRecord& rec = r.path.contours[static_cast<std::size_t>(c)];
+    r.path.moves.push_back(to_move(m, n_corners, static_cast<int>(rec.contour.segments.size())));
+    r.path.moves.back().contour = c;
+  }
   // Corners are filed under their number: ids 1..n, each once.
   for (const auto& [key, c] : corners) {
     planner::CornerRecord rec = to_corner(c, n_corners, n_moves);
     if (key != std::to_string(rec.id))
       c.at("id").fail(fmt::format("corner {} is filed under the key '{}'", rec.id, key));
     const int idx = rec.id - 1;
+    if (!r.path.contours.empty())
+      rec.contour = c.at("contour").integer(1, static_cast<long>(r.path.contours.size()), "a contour number") - 1;
     r.path.corners.push_back(std::move(rec));
     // corner summaries back into their structs
     if (c.has("kinematics")) {

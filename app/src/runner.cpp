@@ -67,8 +67,12 @@ PartFormat parse_part_format(std::string_view text) {
 
 namespace {
 
-Part part_of(planner::GcodeProgram&& prog) { return {std::move(prog.contour), std::move(prog.notes)}; }
-Part part_of(planner::DxfDrawing&& dxf) { return {std::move(dxf.contour), std::move(dxf.notes)}; }
+Part part_of(planner::GcodeProgram&& prog) {
+  return {std::move(prog.contour), std::move(prog.contours), std::move(prog.notes)};
+}
+Part part_of(planner::DxfDrawing&& dxf) {
+  return {std::move(dxf.contour), std::move(dxf.contours), std::move(dxf.notes)};
+}
 
 planner::DxfOptions dxf_options(const std::string& layer, int contour_index) {
   planner::DxfOptions o;
@@ -98,6 +102,11 @@ Part read_part(const fs::path& file, const std::string& layer, int contour_index
   }
   if (format == PartFormat::gcode) return part_of(planner::read_gcode_file(file));
   return part_of(planner::read_dxf_file(file, dxf_options(layer, contour_index)));
+}
+
+planner::ToolPath plan_part(const Part& part, const planner::PlanParams& params) {
+  if (part.contours.size() > 1) return planner::plan_contours(part.contours, params);
+  return planner::plan(part.contour, params);
 }
 
 Part read_part_text(std::string_view text, const std::string& name, PartFormat format) {
@@ -267,7 +276,7 @@ ScenarioResult run_scenario(const Scenario& sc, const Progress& progress,
   for (const planner::Strategy strategy : sc.strategies) {
     planner::PlanParams params = sc.params;
     params.planner.strategy = strategy;
-    paths.push_back(planner::plan(part.contour, params));
+    paths.push_back(plan_part(part, params));
   }
   refuse_if_too_large(paths, sc);
   std::vector<std::string> names;

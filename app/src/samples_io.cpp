@@ -567,7 +567,7 @@ void check_rows(const TableSource& source, std::size_t rows) {
 constexpr planner::Phase all_phases[] = {planner::Phase::lead_in, planner::Phase::approach,
                                          planner::Phase::decelerate, planner::Phase::constant,
                                          planner::Phase::accelerate, planner::Phase::leave,
-                                         planner::Phase::lead_out};
+                                         planner::Phase::lead_out, planner::Phase::rapid};
 
 }  // namespace
 

@@ -524,8 +524,12 @@ void read_param_tables(const toml::table& root, const fs::path& file, Scenario& 
                   t.where("feed_profile"));
   }
   if (const toml::table* pl = optional_section(root, "planner", file)) {
-    const Table t = param_table(*pl, "planner", file, {"strategy", "strategies", "accel_model"});
+    // the key's string_view views a literal: data() is null-terminated
+    const Table t = param_table(*pl, "planner", file,
+                                {"strategy", "strategies", "accel_model", contour_order_key.key.data()});
     read_strategies(t, file, s.strategies);
+    if (auto o = t.string(contour_order_key.key))
+      p.planner.contour_order = planner::parse_contour_order(*o, t.where(contour_order_key.key));
     if (auto m = t.string("accel_model")) p.planner.accel_model = planner::parse_accel_model(*m, t.where("accel_model"));
     read_numeric_keys(t, "planner", p);
   }
@@ -657,7 +661,7 @@ Scenario load_scenario(const fs::path& file) {
     double idx = -1;
     t.read("dxf_contour", idx,
            [](double v) { return v >= -1 && v <= max_dxf_contour_index && v == std::floor(v); },
-           fmt::format("must be a whole number from 0 to {:g} (or -1 for the outer contour)", max_dxf_contour_index));
+           fmt::format("must be a whole number from 0 to {:g} (or -1 for every loop: a part, its holes, several parts)", max_dxf_contour_index));
     s.dxf_contour_index = static_cast<int>(idx);
   }
   // the parameters: the defaults (the paper's section 4), then each profile

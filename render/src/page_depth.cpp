@@ -85,6 +85,19 @@ Image render_depth_page(const sim::RunResult& run, const ReportOptions& options)
   }
   top.add_hline({dc, "d_{c} (nominal)", palette::dark_grey, LineStyle::dashed});
   shade_corners(top, run, true);
+  // several contours: where each starts (its lead-in), and the rapids between them
+  if (ok && !run.path.contours.empty()) {
+    const auto first = first_sample_of_moves(run);
+    for (const planner::ContourRecord& c : run.path.contours) {
+      const std::size_t m = static_cast<std::size_t>(c.first_move);
+      if (m >= first.size() || first[m] >= smp.size()) continue;
+      top.add_vline({smp.s_mm[first[m]],
+                     "contour " + std::to_string(c.id) + (c.kind == planner::ContourKind::hole ? " (hole)" : ""),
+                     palette::dark_grey, LineStyle::dotted, 1.2});
+    }
+    top.add_note("several contours: removal is computed on the first part's outer contour only "
+                   "(holes and other parts: 0)");
+  }
 
   if (n_close > 0) {
     const auto first = first_sample_of_moves(run);

@@ -139,11 +139,47 @@ Image render_path_page(const sim::RunResult& run, const ReportOptions& options) 
     part.fill = palette::glass;
     part.line_width = 1.4;
   }
-  // Wheel-centre path and, thicker on top, each transition.
-  if (!run.path.moves.empty()) {
+  // Several contours: the other parts filled as glass, then the holes
+  // cut out of them (white), each numbered in grinding order.
+  const auto& contours = run.path.contours;
+  bool hole_labelled = false;
+  for (int pass = 0; pass < 2; ++pass)
+    for (const planner::ContourRecord& c : contours) {
+      const bool hole = c.kind == planner::ContourKind::hole;
+      if (hole != (pass == 1)) continue;
+      std::vector<double> cx, cy;
+      for (const Vec2& p : geometry::polygonize(c.contour, part_chord_mm)) cx.push_back(p.x()), cy.push_back(p.y());
+      closed(cx, cy);
+      Series& s = map.plot(std::move(cx), std::move(cy), hole && !hole_labelled ? "hole (cut-out)" : "", palette::text);
+      s.fill = hole ? palette::white : palette::glass;
+      s.line_width = 1.4;
+      hole_labelled = hole_labelled || hole;
+    }
+  // Wheel-centre path (each contour's, the rapids between them dashed) and,
+  // thicker on top, each transition.
+  if (!run.path.moves.empty() && contours.empty()) {
     std::vector<double> wx, wy;
     path_points(run.path, 0, run.path.moves.size() - 1, map_step_mm, wx, wy);
     map.plot(std::move(wx), std::move(wy), "wheel-centre path", palette::blue);
+  }
+  for (std::size_t k = 0; k < contours.size(); ++k) {
+    const planner::ContourRecord& c = contours[k];
+    std::vector<double> wx, wy;
+    path_points(run.path, static_cast<std::size_t>(c.first_move), static_cast<std::size_t>(c.last_move),
+                map_step_mm, wx, wy);
+    map.plot(std::move(wx), std::move(wy), k == 0 ? "wheel-centre path" : "", palette::blue);
+    const Vec2 at = run.path.moves[static_cast<std::size_t>(c.first_move)].seg.start;
+    map.add_point({at.x(), at.y(),
+                   "contour " + std::to_string(c.id) + (c.kind == planner::ContourKind::hole ? " (hole)" : ""),
+                   palette::text, MarkerShape::none, 4.0});
+  }
+  bool rapid_labelled = false;
+  for (const planner::Move& m : run.path.moves) {
+    if (m.role != planner::MoveRole::rapid) continue;
+    map.plot({m.seg.start.x(), m.seg.end.x()}, {m.seg.start.y(), m.seg.end.y()},
+             rapid_labelled ? "" : "rapid between contours (wheel lifted)", palette::vermillion,
+             LineStyle::dashed);
+    rapid_labelled = true;
   }
   const double rt = run.path.params.wheel.radius_mm;
   double extent = 1.0;

@@ -69,6 +69,7 @@ Phase fixed_phase_of(MoveRole r, bool& edge_like) {
     case MoveRole::bc:
     case MoveRole::cd: return Phase::constant;
     case MoveRole::de: return Phase::accelerate;
+    case MoveRole::rapid: return Phase::rapid;
     case MoveRole::edge:
     case MoveRole::pivot:
     case MoveRole::extend_in:

@@ -21,10 +21,25 @@ constexpr std::size_t progress_steps = 200;
 /// for contact (cheaper than a grid of the tips).
 constexpr std::size_t few_corners = 16;
 
+/// The contour (index into path.contours) the removal grinds: the first
+/// part's. -1 for a single-contour path (every move).
+int removal_contour(const planner::ToolPath& path) {
+  int best = -1;
+  for (std::size_t k = 0; k < path.contours.size(); ++k) {
+    const planner::ContourRecord& c = path.contours[k];
+    if (c.kind == planner::ContourKind::part &&
+        (best < 0 || c.program_index < path.contours[static_cast<std::size_t>(best)].program_index))
+      best = static_cast<int>(k);
+  }
+  return best;
+}
+
 std::vector<removal::CornerTip> tips_of(const planner::ToolPath& path) {
   std::vector<removal::CornerTip> tips;
+  const int only = removal_contour(path);
   for (const auto& c : path.corners) {
     if (c.convexity != planner::Convexity::convex) continue;
+    if (only >= 0 && c.contour != only) continue;
     removal::CornerTip t;
     t.id = c.id;
     t.q = c.q;
@@ -209,9 +224,16 @@ RunResult run(const planner::ToolPath& path, const RunOptions& options) {
   r.metrics.assign(s.size(), removal::CycleMetrics{});
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t report_every = std::max<std::size_t>(1, s.size() / progress_steps);
+  // several contours: the engine grinds the part's outer contour only (its
+  // samples are contiguous, so no step jumps across a rapid); the others'
+  // cycles get empty metrics
+  const int only = removal_contour(path);
   for (std::size_t k = 0; k < s.size(); ++k) {
     if (options.progress && k % report_every == 0)
       options.progress(static_cast<double>(k) / static_cast<double>(s.size()));
+    if (only >= 0 && (s.move[k] < 0 || path.moves[static_cast<std::size_t>(s.move[k])].contour != only ||
+                      path.moves[static_cast<std::size_t>(s.move[k])].role == planner::MoveRole::rapid))
+      continue;
     const double dt = k == 0 ? period : s.t_s[k] - s.t_s[k - 1];
     const Vec2 velocity = servo ? Vec2(s.vx_act_mm_per_s[k], s.vy_act_mm_per_s[k])
                                 : Vec2(s.vx_mm_per_s[k], s.vy_mm_per_s[k]);

@@ -300,9 +300,9 @@ TEST_CASE("bad G-code: each refused with its message at file:line:column, nothin
       plan_case("a rapid move inside the contour",
                 "G0 X0 Y0\nG1 X200 Y0\nG0 X200 Y100\nG1 X0\nG1 Y0\nM2\n",
                 {"bad.ngc:3:1: rapid move (G0) inside the contour"}),
-      plan_case("two contours in one program", rectangle.substr(0, rectangle.size() - 3) +
+      plan_case("two parts closer than the wheel", rectangle.substr(0, rectangle.size() - 3) +
                                                     "G0 X300 Y0\nG1 X400\nG1 Y50\nG1 X300\nG1 Y0\nM2\n",
-                {"bad.ngc:8:1: feed move after the final retract"}),
+                {"bad.ngc:3:1: the wheel path of contour 1 (part) comes within"}),
       plan_case("a comment not closed", bad_line("G1 X200 (to the corner"),
                 {"bad.ngc:2:9: comment not closed"}),
       plan_case("a named parameter read before it is set", bad_line("G1 X#<w>"),

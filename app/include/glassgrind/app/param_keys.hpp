@@ -42,6 +42,21 @@ struct ParamKey {
   std::string range_error(double v) const;
 };
 
+/// A key whose value is one of a list of names (not in param_keys()).
+struct ChoiceKey {
+  std::string_view section;  ///< scenario table
+  std::string_view key;      ///< key in that table
+  std::string_view flag;     ///< command-line option without "--"
+  std::string_view help;     ///< what it chooses, the choices and the default
+};
+
+/// planner.contour_order, --contour-order: the order of several contours.
+inline constexpr ChoiceKey contour_order_key{
+    "planner", "contour_order", "contour-order",
+    "several contours (holes, several parts): holes-first = each part's holes in program order, then "
+    "the part, parts in program order; program = the order of the program or drawing; default "
+    "holes-first"};
+
 /// Every key, in the order of the scenario's tables.
 std::span<const ParamKey> param_keys();
 

@@ -16,9 +16,15 @@ namespace glassgrind::app {
 
 /// A part read from a file, with what the reader noted.
 struct Part {
-  geometry::Contour contour;
+  geometry::Contour contour;  ///< the part (with several contours: the first part, see the readers)
+  /// Every contour read, classified (several: a part and its holes, or several parts).
+  std::vector<planner::PartContour> contours;
   std::vector<std::string> notes;
 };
+
+/// The plan of a part: planner::plan of its contour when it has one,
+/// planner::plan_contours of all of them when it has several.
+planner::ToolPath plan_part(const Part& part, const planner::PlanParams& params);
 
 /// Reads a G-code or DXF contour. Throws Error with file:line:column on bad
 /// input, or (by_extension) naming the extension it does not know.

@@ -44,6 +44,10 @@ struct RunOptions {
 
 /// The workpiece of a planned path: its part, the blank (default: the part
 /// dilated by the planned depth d_c), the wheel radius and the convex tips.
+/// A path of several contours (plan_contours): the first part's outer
+/// contour and its tips only; run() then feeds the engine that contour's
+/// cycles only (the others' metrics stay zero): the engines do not yet grind
+/// holes, and a step may not jump across a rapid.
 removal::WorkpieceSpec workpiece_spec(const planner::ToolPath& path,
                                       const std::optional<geometry::Contour>& blank = {});
 
