@@ -385,6 +385,78 @@ increasing = ["pivot", "extend", "four-arc"]
     write("rectangle-dxf", t, {"rectangle.dxf": dxf_lines([(0, 0), (w, 0), (w, h), (0, h)])})
 
     servo_scenarios()
+    contour_scenarios()
+
+
+def trapezoid_s(length, v0, v1, v=VMAX, a=math.hypot(AX, AY)):
+    """Time of a move from v0 to v1 that reaches the cruise speed v: L/v plus
+    what the two ramps lose against cruising, (v - v0)^2/(2av) + (v - v1)^2/(2av)."""
+    assert length >= (2 * v * v - v0 * v0 - v1 * v1) / (2 * a)
+    return length / v + (v - v0) ** 2 / (2 * a * v) + (v - v1) ** 2 / (2 * a * v)
+
+
+def contour_scenarios():
+    """Several contours (issue 15 part 2). The wheel centre runs the hole's
+    inward offset and the part's outward offset; each contour is planned from
+    rest to rest with its 5 mm lead-in and lead-out (triangles, 2 sqrt(L/a)),
+    and a rapid from rest to rest joins them. Removal off: the engines grind
+    the outer contour only so far (docs/design.md, "Several contours")."""
+    extra = "\n[simulation]\nremoval = false\n"
+    lead_t = rest_to_rest_s(LEAD)
+    # countertop 1200 x 600 with R50 corners, sink 500 x 400 with R100 corners,
+    # both from tests/data/gcode/corpus/countertop-sink.ngc
+    with open(os.path.join(ROOT, "..", "tests", "data", "gcode", "corpus", "countertop-sink.ngc")) as f:
+        program = f.read()
+    hole_path = 2 * 300 + 2 * 200 + 2 * math.pi * (100 - RT)   # the hole's perimeter less 2 pi R_T
+    outer_path = 2 * 1100 + 2 * 500 + 2 * math.pi * (50 + RT)   # the perimeter plus 2 pi R_T
+    # holes first: the sink's lead-out ends 5 mm below its top offset line
+    # (y = 500 - R_T - 5) at x = 600, the outer lead-in starts 5 mm above the
+    # top offset line (y = 600 + R_T + 5)
+    rapid = (600 + RT + LEAD) - (500 - RT - LEAD)
+    v_arc = math.sqrt(min(AX, AY) * (100 - RT))  # centripetal limit on the hole's R25 arcs
+    quarter = math.pi / 2 * (100 - RT)
+    hole_t = (2 * lead_t + trapezoid_s(150, 0, v_arc) + trapezoid_s(150, v_arc, 0)
+              + trapezoid_s(200, v_arc, v_arc) * 2 + trapezoid_s(300, v_arc, v_arc) + 4 * quarter / v_arc)
+    outer_t = 2 * lead_t + rest_to_rest_s(outer_path)
+    total_t = hole_t + outer_t + rest_to_rest_s(rapid)
+    t = header("countertop-sink", "a 1200 x 600 mm R50 countertop with a 500 x 400 mm R100 sink cut-out",
+               "countertop-sink.ngc", strategies=("pivot",), extra=extra)
+    t += f'''"runs.pivot.contours.count" = {{ value = 2, abs = 0.5 }}
+"runs.pivot.contours.list.1.program_index" = {{ value = 1, abs = 0.5 }}
+"runs.pivot.contours.list.1.path_length_mm" = {{ value = {hole_path + 2 * LEAD!r}, abs = 1e-6 }}
+"runs.pivot.contours.list.2.path_length_mm" = {{ value = {outer_path + 2 * LEAD!r}, abs = 1e-6 }}
+"runs.pivot.contours.list.1.time_s" = {{ value = {hole_t!r}, abs = 1e-6 }}
+"runs.pivot.contours.list.2.time_s" = {{ value = {outer_t!r}, abs = 1e-6 }}
+"runs.pivot.summary.path_length_mm" = {{ value = {hole_path + outer_path + 4 * LEAD + rapid!r}, abs = 1e-6 }}
+"runs.pivot.summary.cycle_time_s" = {{ value = {total_t!r}, abs = 0.002 }}
+"runs.pivot.summary.convex_corners" = {{ value = 0, abs = 0.5 }}
+'''
+    write("countertop-sink", t, {"countertop-sink.ngc": program})
+
+    # two parts on one sheet: a 600 x 400 panel and a sloped panel, pivot
+    with open(os.path.join(ROOT, "..", "tests", "data", "gcode", "corpus", "two-parts-one-sheet.ngc")) as f:
+        program = f.read()
+    slope = math.hypot(500, 100)
+    p1 = 2 * (600 + 400) + 2 * math.pi * RT
+    p2 = 400 + slope + 500 + 500 + 2 * math.pi * RT
+    # part 1 is left 5 mm above its top offset line at x = 300; part 2's
+    # lead-in starts R_T + 5 from the middle of its sloped edge, along its normal
+    n = (-100 / slope, 500 / slope)
+    start2 = (1150 + (RT + LEAD) * n[0], 450 + (RT + LEAD) * n[1])
+    rapid = math.hypot(start2[0] - 300, start2[1] - (400 + RT + LEAD))
+    total_t = 4 * lead_t + rest_to_rest_s(p1) + rest_to_rest_s(p2) + rest_to_rest_s(rapid)
+    t = header("two-parts", "two parts on one sheet: a 600 x 400 mm panel and a sloped 500 mm panel, pivot",
+               "two-parts-one-sheet.ngc", strategies=("pivot",), extra=extra)
+    t += f'''"runs.pivot.contours.count" = {{ value = 2, abs = 0.5 }}
+"runs.pivot.contours.list.1.path_length_mm" = {{ value = {p1 + 2 * LEAD!r}, abs = 1e-6 }}
+"runs.pivot.contours.list.2.path_length_mm" = {{ value = {p2 + 2 * LEAD!r}, abs = 1e-6 }}
+"runs.pivot.contours.list.1.convex_corners" = {{ value = 4, abs = 0.5 }}
+"runs.pivot.contours.list.2.convex_corners" = {{ value = 4, abs = 0.5 }}
+"runs.pivot.summary.path_length_mm" = {{ value = {p1 + p2 + 4 * LEAD + rapid!r}, abs = 1e-6 }}
+"runs.pivot.summary.cycle_time_s" = {{ value = {total_t!r}, abs = 0.002 }}
+"runs.pivot.summary.convex_corners" = {{ value = 8, abs = 0.5 }}
+'''
+    write("two-parts", t, {"two-parts-one-sheet.ngc": program})
 
 
 def servo_table(kv, vff=0.0):
