@@ -447,6 +447,37 @@ geometry::Contour default_blank(const geometry::Contour& part, double stock_mm) 
   return detail::dilate_mitred(p, stock_mm);
 }
 
+geometry::Contour default_blank_hole(const geometry::Contour& hole, double stock_mm) {
+  if (!std::isfinite(stock_mm) || stock_mm <= 0.0)
+    throw Error(fmt::format("default_blank_hole: stock_mm must be positive, got {}", stock_mm));
+  geometry::Contour h = hole;
+  geometry::validate_closed(h);
+  // clockwise, the glass of the part is on the left and the offset to the
+  // right (dilate_mitred's outward) goes into the hole
+  if (h.is_ccw()) h = h.reversed();
+  geometry::Contour shrunk;
+  try {
+    shrunk = detail::dilate_mitred(h, stock_mm);
+  } catch (const Error& e) {
+    throw Error(fmt::format("the hole is too small to leave {:.4f} mm of stock inside it: {}", stock_mm,
+                            e.message()),
+                {hole.source, 0, 0});
+  }
+  // a hole narrower than 2 d_c turns inside out: the offset runs the other way
+  if (shrunk.is_ccw())
+    throw Error(fmt::format("the hole is too small to leave {:.4f} mm of stock inside it", stock_mm),
+                {hole.source, 0, 0});
+  return shrunk.reversed();
+}
+
+std::vector<PartRegion> WorkpieceSpec::regions() const {
+  std::vector<PartRegion> all;
+  all.reserve(1 + others.size());
+  all.push_back({part, blank, holes, blank_holes});
+  all.insert(all.end(), others.begin(), others.end());
+  return all;
+}
+
 namespace {
 geometry::Contour translated(geometry::Contour c, const Vec2& by) {
   for (Segment& s : c.segments) {

@@ -44,17 +44,49 @@ struct CornerTip {
   double design_angle_rad = 0.0;  ///< interior angle 2φ
 };
 
-/// What the workpiece is made of.
+/// One part on the sheet: its outer contour, its inner cut-outs, and the
+/// raw glass around and inside them. The stock of a part is
+/// (blank − blank holes) − (part − holes): a band outside the outer contour
+/// and one inside each hole.
+struct PartRegion {
+  geometry::Contour part;                  ///< outer contour of the finished part (any orientation)
+  std::optional<geometry::Contour> blank;  ///< raw glass; default: part dilated by stock_mm, mitred
+  /// Inner cut-outs of the finished part (any orientation): each strictly
+  /// inside the part, apart from the others (no crossing, touching or nesting).
+  std::vector<geometry::Contour> holes;
+  /// The pre-cut holes of the raw glass, one per hole in the same order,
+  /// each strictly inside its hole; default: each hole shrunk by stock_mm,
+  /// mitred (default_blank_hole), so a straight hole edge carries d_c.
+  std::optional<std::vector<geometry::Contour>> blank_holes;
+};
+
+/// What the workpiece is made of. The first part is given by the fields
+/// part, blank, holes and blank_holes (so a spec of one part without holes
+/// reads as before); further parts on the same sheet are in others. The
+/// parts' blanks must keep apart (the engines grind every part's stock with
+/// one wheel path; stock_mm, the wheel and the tolerance are shared).
 struct WorkpieceSpec {
   geometry::Contour part;                  ///< final contour (any orientation)
   std::optional<geometry::Contour> blank;  ///< raw glass; default: part dilated by stock, mitred
+  /// Inner cut-outs of the part (PartRegion::holes).
+  std::vector<geometry::Contour> holes;
+  /// Pre-cut holes of the blank, one per hole (PartRegion::blank_holes).
+  std::optional<std::vector<geometry::Contour>> blank_holes;
+  /// Further separate parts on the sheet, each with its own blank and holes.
+  std::vector<PartRegion> others;
   double stock_mm = 0.13;                  ///< d_c, used when blank is not given
   double wheel_radius_mm = 75.0;           ///< R_T
   double chord_tolerance_mm = default_chord_tolerance_mm;
   std::vector<CornerTip> tips;             ///< convex corner tips
+  /// Every part: the first (from part, blank, holes, blank_holes), then others.
+  std::vector<PartRegion> regions() const;
   /// Throws Error on a non-positive stock, radius or tolerance, or a part
   /// or blank larger than max_workpiece_size_mm, further out than
-  /// max_workpiece_coordinate_mm, or not finite.
+  /// max_workpiece_coordinate_mm, or not finite; on a hole that is not
+  /// strictly inside its part or that crosses, touches or contains another;
+  /// on blank_holes not one per hole or a blank hole not strictly inside its
+  /// hole; on parts whose blanks cross, touch or nest. The messages name the
+  /// part and hole (1-based) and the contour's source.
   void validate() const;
 };
 
@@ -66,6 +98,15 @@ struct WorkpieceSpec {
 /// stock_mm.
 geometry::Contour default_blank(const geometry::Contour& part, double stock_mm);
 
+/// The default blank hole: the hole (any orientation) shrunk by stock_mm
+/// with mitred corners — lines offset into the hole and intersected with
+/// their neighbours, arcs' radii changed by ∓stock_mm — so a straight hole
+/// edge carries exactly stock_mm of glass. Returned CCW. Throws Error if
+/// stock_mm is not positive or the hole is too small to shrink (a round
+/// hole of radius at most stock_mm, a convex arc of the hole smaller than
+/// stock_mm).
+geometry::Contour default_blank_hole(const geometry::Contour& hole, double stock_mm);
+
 /// The depth metrics of one interpolation cycle (docs/design.md, "Depth metrics").
 struct CycleMetrics {
   double removed_area_mm2 = 0.0;  ///< ΔA_k
@@ -75,15 +116,18 @@ struct CycleMetrics {
   double tip_clearance_mm = 0.0;  ///< |c − Q| − R_T to the nearest tip (NaN if none)
   double tip_distance_mm = 0.0;   ///< |c − Q| to the nearest tip (the paper's Fig 10)
   int nearest_tip = -1;           ///< index into WorkpieceSpec::tips
-  double overcut_mm = 0.0;        ///< max(0, R_T − distance(c, part))
+  double overcut_mm = 0.0;        ///< max(0, R_T − distance(c, part)); the part's boundary includes its holes
 };
 
 /// Deviation of the ground edge from the part at one station of the contour.
 struct DeviationSample {
-  double s_mm = 0.0;         ///< arc length along the part contour
+  /// Arc length along the part's contours, taken one after another in the
+  /// order of FinalShape::part_rings (one contour: along the part contour).
+  double s_mm = 0.0;
   Vec2 p = Vec2::Zero();     ///< point on the part contour
-  double undercut_mm = 0.0;  ///< stock left standing along the outward normal
+  double undercut_mm = 0.0;  ///< stock left standing along the outward normal (into a hole on a hole's edge)
   double overcut_mm = 0.0;   ///< depth ground into the part
+  int contour = 0;           ///< which contour the station is on: index into FinalShape::part_rings
 };
 
 /// Final state of one convex corner.
@@ -108,8 +152,15 @@ struct FinalShape {
   std::vector<CornerShape> corners;
   /// Remaining stock as polygons with holes: outer rings CCW, holes CW.
   std::vector<std::vector<Vec2>> remaining_rings;
-  std::vector<Vec2> part_polygon;   ///< the part as polygonised
-  std::vector<Vec2> blank_polygon;  ///< outer ring of the blank
+  std::vector<Vec2> part_polygon;   ///< the (first) part's outer contour as polygonised
+  std::vector<Vec2> blank_polygon;  ///< outer ring of the (first) part's blank
+  /// Every contour of the part(s) as polygonised, part on the left (outer
+  /// contours CCW, holes CW): per part in WorkpieceSpec::regions() order,
+  /// the outer contour, then its holes in order. part_rings[0] is part_polygon.
+  std::vector<std::vector<Vec2>> part_rings;
+  /// The blanks' contours the same way, glass on the left (blank outer
+  /// rings CCW, blank holes CW), in the same order. blank_rings[0] is blank_polygon.
+  std::vector<std::vector<Vec2>> blank_rings;
 };
 
 /// Which engine to run.
