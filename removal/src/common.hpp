@@ -388,14 +388,25 @@ class StockIndex {
   std::vector<unsigned char> centre_inside_;
 };
 
-/// The workpiece both engines start from.
+/// The workpiece both engines start from: one or more parts (PartRegion),
+/// each an outer contour with holes. Every boundary is kept with the
+/// material on its left (outer contours CCW, holes CW), so the outward
+/// normal of the part is perp_right of the tangent on all of them.
 struct Workpiece {
   double R = 75.0;          ///< wheel radius
   double chord_mm = 1e-4;   ///< chord tolerance of part and blank
-  geometry::Contour part;   ///< CCW
-  Ring part_ring;           ///< CCW polygon of the part, on or outside it (geometry::polygonize_outside)
-  Ring blank_ring;          ///< CCW polygon of the blank
-  std::vector<Ring> stock_rings;  ///< blank − part: outer rings CCW, holes CW
+  /// Every contour of the part(s), part on the left: per part, the outer
+  /// contour (CCW), then its holes (CW). contours[0] is the first part's outer contour.
+  std::vector<geometry::Contour> contours;
+  /// The segments of all contours, one after another (part_tree indexes them).
+  std::vector<Segment> segments;
+  /// Polygons of the contours (geometry::polygonize_outside, so they keep on
+  /// the side away from the part: the polygon region contains the part).
+  std::vector<Ring> part_rings;
+  /// Polygons of the blanks' contours, glass on the left (blank outer CCW,
+  /// blank holes CW), in the order of part_rings.
+  std::vector<Ring> blank_rings;
+  std::vector<Ring> stock_rings;  ///< blank − part: outer rings CCW, each followed by its holes (CW)
   double stock_area = 0.0;
   /// blank − part, exact. Built by the constructor only when the part and
   /// blank boundaries touch (then Booleans are needed to find it at all),
@@ -405,15 +416,17 @@ struct Workpiece {
   mutable std::shared_ptr<const ExactRegion> stock_exact;
   std::vector<CornerTip> tips;
   BoxTree tip_tree;         ///< over the tips' points Q
-  BoxTree part_tree;        ///< over part.segments
+  BoxTree part_tree;        ///< over segments
   std::vector<Box> part_boxes;
-  /// True if p lies inside the polygon part_ring, by the parity of its edges
-  /// crossed by the ray from p to +x: the answer of a scan of every edge,
-  /// from only the edges whose boxes that ray meets.
+  /// True if p lies inside the polygons part_rings (in a part, not in a
+  /// hole), by the parity of their edges crossed by the ray from p to +x:
+  /// the answer of a scan of every edge, from only the edges whose boxes
+  /// that ray meets.
   bool in_part_ring(const Vec2& p) const;
-  /// Over the edges of part_ring (edge i from vertex i to i − 1), built by
-  /// the first in_part_ring (most runs need a few, or none).
+  /// Over the edges of part_rings (edge k from vertex i to i − 1 of its
+  /// ring), built by the first in_part_ring (most runs need a few, or none).
   mutable BoxTree part_ring_tree;
+  mutable std::vector<std::pair<Vec2, Vec2>> part_ring_edges;  ///< (vertex i, vertex i − 1), tree order
   /// Where the part's local frame sits: the engines take and give
   /// coordinates relative to it (make_engine translates), so the engines'
   /// absolute tolerances are the same for a part anywhere.
@@ -423,6 +436,25 @@ struct Workpiece {
 /// True if no edge of ring a comes within ~1e-9 of the coordinates' scale of
 /// an edge of ring b (so the rings neither cross nor touch).
 bool rings_apart(const Ring& a, const Ring& b);
+
+/// True if p lies inside ring (either orientation), by the parity of the
+/// edges the ray from p to +x crosses.
+bool point_in_ring(const Ring& ring, const Vec2& p);
+
+/// The parts of a spec as oriented contours and polygons (layout.cpp).
+struct Layout {
+  std::vector<geometry::Contour> contours;  ///< Workpiece::contours
+  std::vector<Ring> part_rings;             ///< Workpiece::part_rings
+  std::vector<Ring> blank_rings;            ///< Workpiece::blank_rings
+  std::vector<Ring> stock_rings;            ///< Workpiece::stock_rings
+  double stock_area = 0.0;
+  /// The exact stock, when Booleans were needed to find it (one part without
+  /// holes whose blank touches it), else null.
+  std::shared_ptr<const ExactRegion> stock_exact;
+};
+/// Lays out the spec's parts, holes, blanks and blank holes, and checks that
+/// they nest (WorkpieceSpec::validate). Throws Error.
+Layout lay_out(const WorkpieceSpec& spec);
 
 /// Validates the spec and builds the workpiece. Throws Error.
 Workpiece build_workpiece(const WorkpieceSpec& spec);

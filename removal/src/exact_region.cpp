@@ -109,21 +109,39 @@ ExactRegion ExactRegion::polygon(const Ring& ring) {
 ExactRegion ExactRegion::from_rings(const std::vector<Ring>& rings) {
   return guarded("from_rings", [&] {
     ExactRegion r;
-    // outer rings (CCW) are joined, holes (CW) are subtracted afterwards; a
-    // hole lies inside the outer ring that precedes it
+    // a hole (CW) lies inside the outer ring (CCW) that precedes it. One
+    // outer ring's holes are subtracted from the outer ring alone, and the
+    // groups joined: an outer ring may lie inside another's hole (the stock
+    // in a part's hole lies inside the part, the hole of the stock round
+    // it). The first group is built in the set itself, as when there was one.
     std::vector<Polygon> holes;
+    PSet group;
+    bool first = true;
+    auto close_group = [&] {
+      PSet& g = first ? r.impl_->set : group;
+      for (const Polygon& h : holes) g.difference(h);
+      holes.clear();
+      if (!first) r.impl_->set.join(group);
+      group.clear();
+    };
+    bool open = false;
     for (const Ring& ring : rings) {
       Polygon p = to_polygon(ring);
       const double a = p.size() < 3 ? 0.0 : ring_area(p);
       if (a == 0.0) continue;
       if (a > 0.0) {
-        r.impl_->set.join(p);
+        if (open) {
+          close_group();
+          first = false;
+        }
+        (first ? r.impl_->set : group).join(p);
+        open = true;
       } else {
         p.reverse_orientation();
         holes.push_back(std::move(p));
       }
     }
-    for (const Polygon& h : holes) r.impl_->set.difference(h);
+    close_group();
     return r;
   });
 }

@@ -64,73 +64,109 @@ double ring_area(const Ring& r) {
 }
 
 namespace {
-/// The deviation stations along the part contour: every segment split into
-/// equal steps of at most deviation_spacing_mm, generated one by one (55,000
-/// on the curtain wall: storing them cost more in first-touch page faults
-/// than computing them).
+/// The deviation stations along the part's contours, one contour after
+/// another: every segment split into equal steps of at most
+/// deviation_spacing_mm, generated one by one (55,000 on the curtain wall:
+/// storing them cost more in first-touch page faults than computing them).
 class Stations {
  public:
-  explicit Stations(const geometry::Contour& part) : part_(part) {}
+  explicit Stations(const std::vector<geometry::Contour>& contours) : contours_(contours) {}
   std::size_t count() const {
     std::size_t n = 0;
-    for (const Segment& seg : part_.segments) n += steps(seg);
+    for (const geometry::Contour& c : contours_)
+      for (const Segment& seg : c.segments) n += steps(seg);
     return n;
   }
-  /// Calls fn(s, p, t) for every station: arc length from the contour's
-  /// start, point, unit tangent.
+  /// Calls fn(s, p, t, k) for every station: arc length from the first
+  /// contour's start, point, unit tangent, contour number.
   template <class Fn>
   void each(Fn&& fn) const {
     double s0 = 0.0;
-    for (const Segment& seg : part_.segments) {
-      const double len = seg.length_mm();
-      const int n = steps(seg);
-      const Vec2 line_t = seg.is_line() ? seg.tangent_at(0.0) : Vec2::Zero();
-      // on an arc the radial direction turns by a fixed rotation from
-      // station to station, exact (a sine and cosine) at every 64th
-      const Vec2 turn = seg.is_line() ? Vec2::Zero() : geometry::unit(seg.sweep_rad / n);
-      Vec2 radial = Vec2::Zero();
-      for (int i = 0; i < n; ++i) {
-        const double s = len * i / n;
-        if (seg.is_line()) {
-          fn(s0 + s, seg.point_at(s), line_t);
-        } else {
-          radial = i % 64 == 0 ? geometry::unit(seg.angle_at(s))
-                               : Vec2(turn.x() * radial.x() - turn.y() * radial.y(),
-                                      turn.y() * radial.x() + turn.x() * radial.y());
-          fn(s0 + s, Vec2(seg.center + seg.radius_mm * radial),
-             seg.ccw() ? geometry::perp_left(radial) : geometry::perp_right(radial));
+    for (std::size_t k = 0; k < contours_.size(); ++k)
+      for (const Segment& seg : contours_[k].segments) {
+        const double len = seg.length_mm();
+        const int n = steps(seg);
+        const Vec2 line_t = seg.is_line() ? seg.tangent_at(0.0) : Vec2::Zero();
+        // on an arc the radial direction turns by a fixed rotation from
+        // station to station, exact (a sine and cosine) at every 64th
+        const Vec2 turn = seg.is_line() ? Vec2::Zero() : geometry::unit(seg.sweep_rad / n);
+        Vec2 radial = Vec2::Zero();
+        for (int i = 0; i < n; ++i) {
+          const double s = len * i / n;
+          if (seg.is_line()) {
+            fn(s0 + s, seg.point_at(s), line_t, static_cast<int>(k));
+          } else {
+            radial = i % 64 == 0 ? geometry::unit(seg.angle_at(s))
+                                 : Vec2(turn.x() * radial.x() - turn.y() * radial.y(),
+                                        turn.y() * radial.x() + turn.x() * radial.y());
+            fn(s0 + s, Vec2(seg.center + seg.radius_mm * radial),
+               seg.ccw() ? geometry::perp_left(radial) : geometry::perp_right(radial), static_cast<int>(k));
+          }
         }
+        s0 += len;
       }
-      s0 += len;
-    }
   }
-  /// The unit tangent at arc length s from the contour's start.
+  /// The unit tangent at arc length s from the first contour's start.
   Vec2 tangent_at(double s) const {
     double s0 = 0.0;
-    for (const Segment& seg : part_.segments) {
-      const double len = seg.length_mm();
-      if (s < s0 + len) return seg.tangent_at(s - s0);
-      s0 += len;
-    }
-    if (part_.segments.empty()) return Vec2(1.0, 0.0);
-    const Segment& last = part_.segments.back();
-    return last.tangent_at(last.length_mm());
+    const Segment* last = nullptr;
+    for (const geometry::Contour& c : contours_)
+      for (const Segment& seg : c.segments) {
+        const double len = seg.length_mm();
+        if (s < s0 + len) return seg.tangent_at(s - s0);
+        s0 += len;
+        last = &seg;
+      }
+    if (!last) return Vec2(1.0, 0.0);
+    return last->tangent_at(last->length_mm());
   }
 
-  /// Index of the first station of every segment, and the total at the end.
+  /// Index of the first station of every segment (of all contours, one
+  /// after another), and the total at the end.
   std::vector<std::size_t> first_stations() const {
-    std::vector<std::size_t> first(part_.segments.size() + 1, 0);
-    for (std::size_t i = 0; i < part_.segments.size(); ++i)
-      first[i + 1] = first[i] + static_cast<std::size_t>(steps(part_.segments[i]));
+    std::vector<std::size_t> first(1, 0);
+    for (const geometry::Contour& c : contours_)
+      for (const Segment& seg : c.segments) first.push_back(first.back() + static_cast<std::size_t>(steps(seg)));
     return first;
+  }
+  /// Length of every contour.
+  std::vector<double> lengths() const {
+    std::vector<double> len;
+    for (const geometry::Contour& c : contours_) {
+      double l = 0.0;
+      for (const Segment& seg : c.segments) l += seg.length_mm();
+      len.push_back(l);
+    }
+    return len;
   }
 
  private:
   static int steps(const Segment& seg) {
     return std::max(1, static_cast<int>(std::ceil(seg.length_mm() / deviation_spacing_mm)));
   }
-  const geometry::Contour& part_;
+  const std::vector<geometry::Contour>& contours_;
 };
+
+/// The first distance along the ray p + λ n, λ in [0, max], at which it
+/// crosses an edge of the rings indexed by tree (edges as pairs), or max.
+double first_crossing(const std::vector<Edge>& edges, const BoxTree& tree, const Vec2& p, const Vec2& n,
+                      double max) {
+  Box rb;
+  rb.add(p);
+  rb.add(p + max * n);
+  double best = max;
+  tree.query([&](const Box& b) { return b.intersects(rb); }, [&](int i) {
+    const Edge& e = edges[static_cast<std::size_t>(i)];
+    const Vec2 ed = e.b - e.a;
+    const double den = cross(n, ed);
+    if (den == 0.0) return;
+    const Vec2 w = e.a - p;
+    const double lam = cross(w, ed) / den;
+    const double mu = cross(w, n) / den;
+    if (lam >= 0.0 && lam < best && mu >= 0.0 && mu <= 1.0) best = lam;
+  });
+  return best;
+}
 
 /// Least-squares slope of y over x.
 double slope(const std::vector<double>& x, const std::vector<double>& y) {
@@ -157,8 +193,30 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
   fs.remaining_mm2 = rem;
   fs.conservation_error_rel =
       std::abs(removed_mm2 + rem - wp.stock_area) / std::max(wp.stock_area, 1e-300);
-  fs.part_polygon = wp.part_ring;
-  fs.blank_polygon = wp.blank_ring;
+  fs.part_polygon = wp.part_rings.front();
+  fs.blank_polygon = wp.blank_rings.front();
+  fs.part_rings = wp.part_rings;
+  fs.blank_rings = wp.blank_rings;
+  // With several contours (holes, parts) a normal ray may leave this
+  // contour's stock and, further on, cross another's (the far side of a
+  // hole, a neighbouring part): it is cut where it first leaves the glass,
+  // at the blank's boundary, plus blank_exit_margin_mm so that the stock's
+  // own edge there, which may round to just beyond it, still counts.
+  const bool several = wp.contours.size() > 1;
+  constexpr double blank_exit_margin_mm = 1e-6;
+  std::vector<Edge> blank_edges;
+  BoxTree blank_tree;
+  if (several) {
+    std::vector<Box> bb;
+    for (const Ring& r : wp.blank_rings)
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        blank_edges.push_back({r[i], r[(i + 1) % r.size()]});
+        bb.emplace_back();
+        bb.back().add(r[i]);
+        bb.back().add(r[(i + 1) % r.size()]);
+      }
+    blank_tree.build(bb);
+  }
 
   // remaining stock edges (stock on the left) with a tree
   std::vector<Edge> edges;
@@ -177,19 +235,23 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
   stree.build(sb);
 
   // stations along the contour
-  const Stations stations(wp.part);
+  const Stations stations(wp.contours);
   fs.deviation.reserve(stations.count());
-  double total_len = 0.0;
-  for (const Segment& seg : wp.part.segments) total_len += seg.length_mm();
+  const std::vector<double> contour_len = stations.lengths();
 
   std::vector<std::pair<double, bool>> hits;
-  stations.each([&](double station_s, const Vec2& p, const Vec2& t) {
+  stations.each([&](double station_s, const Vec2& p, const Vec2& t, int contour) {
     const Vec2 n = geometry::perp_right(t);  // outward
     DeviationSample d;
     d.s_mm = station_s;
     d.p = p;
+    d.contour = contour;
     // undercut
-    const Vec2 end = p + undercut_ray_mm * n;
+    const double ray_mm =
+        several ? std::min(undercut_ray_mm,
+                           first_crossing(blank_edges, blank_tree, p, n, undercut_ray_mm) + blank_exit_margin_mm)
+                : undercut_ray_mm;
+    const Vec2 end = p + ray_mm * n;
     Box rb;
     rb.add(p);
     rb.add(end);
@@ -201,9 +263,14 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
                   const double den = cross(n, ed);
                   if (den == 0.0) return;
                   const Vec2 w = e.a - p;
+                  // the edge crosses the ray's line if its ends lie on
+                  // either side: each end is classed by the sign of one
+                  // product, the same for the two edges that share it, so
+                  // a ray through a vertex counts exactly one of them (the
+                  // edge parameter, rounded, put a vertex on neither edge)
+                  if ((cross(n, w) > 0.0) == (cross(n, e.b - p) > 0.0)) return;
                   const double lam = cross(w, ed) / den;  // along the ray
-                  const double mu = cross(w, n) / den;  // along the edge
-                  if (lam < -1e-12 || lam > undercut_ray_mm || mu < 0.0 || mu >= 1.0) return;
+                  if (lam < -1e-12 || lam > ray_mm) return;
                   hits.push_back({std::max(lam, 0.0), cross(ed, n) > 0.0});
                 });
     std::sort(hits.begin(), hits.end());
@@ -214,7 +281,7 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
     // ray inside stock (a 50 mm "undercut").
     {
       int w = 0;
-      double to = undercut_ray_mm;
+      double to = ray_mm;
       for (auto it = hits.rbegin(); it != hits.rend(); ++it) {
         if (w > 0) under += to - it->first;
         w += it->second ? -1 : 1;
@@ -258,6 +325,15 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
   BoxTree ring_tree;
   ring_tree.build(ring_boxes);
   const std::vector<std::size_t> first_station = stations.first_stations();
+  // the first station of every contour, and the total at the end
+  std::vector<std::size_t> contour_first(1, 0);
+  {
+    std::size_t segs = 0;
+    for (const geometry::Contour& c : wp.contours) {
+      segs += c.segments.size();
+      contour_first.push_back(first_station[segs]);
+    }
+  }
   std::vector<int> found;
   for (const CornerTip& tip : wp.tips) {
     CornerShape cs;
@@ -292,8 +368,15 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
             if (dq2 <= r2) cs.max_undercut_mm = std::max(cs.max_undercut_mm, st[i].undercut_mm);
           }
         });
+    // the stations of the contour Q lies on: [cb, cb + n), of length total_len
+    const int qc = st.empty() ? 0 : st[iq].contour;
+    const std::size_t cb = several ? contour_first[static_cast<std::size_t>(qc)] : 0;
+    const std::size_t cn = several ? contour_first[static_cast<std::size_t>(qc) + 1] - cb : st.size();
+    const double total_len = contour_len.empty() ? 0.0 : contour_len[static_cast<std::size_t>(qc)];
+    // station k of the contour, counted from its first, modulo its count
+    auto at = [&](std::size_t k) { return cb + k % cn; };
     Vec2 in_dir = tip.in_dir, out_dir = tip.out_dir;
-    if (in_dir.norm() < 0.5 && !st.empty()) in_dir = stations.tangent_at(st[(iq + st.size() - 1) % st.size()].s_mm);
+    if (in_dir.norm() < 0.5 && !st.empty()) in_dir = stations.tangent_at(st[at(iq - cb + cn - 1)].s_mm);
     if (out_dir.norm() < 0.5 && !st.empty()) out_dir = stations.tangent_at(st[iq].s_mm);
     in_dir.normalize();
     out_dir.normalize();
@@ -310,15 +393,15 @@ FinalShape analyse_shape(const Workpiece& wp, std::vector<Ring> remaining, doubl
     };
     std::vector<std::size_t> window;
     if (total_len > 4.0 * angle_fit_to_mm) {
-      const std::size_t n = st.size();
+      const std::size_t n = cn, iql = iq - cb;
       window.push_back(iq);
-      for (std::size_t k = 1; k < n && along((iq + k) % n) <= angle_fit_to_mm; ++k) window.push_back((iq + k) % n);
-      for (std::size_t k = 1; k < n && along((iq + n - k) % n) >= -angle_fit_to_mm; ++k)
-        window.push_back((iq + n - k) % n);
+      for (std::size_t k = 1; k < n && along(at(iql + k)) <= angle_fit_to_mm; ++k) window.push_back(at(iql + k));
+      for (std::size_t k = 1; k < n && along(at(iql + n - k)) >= -angle_fit_to_mm; ++k)
+        window.push_back(at(iql + n - k));
       std::sort(window.begin(), window.end());
     } else {
-      window.resize(st.size());
-      std::iota(window.begin(), window.end(), std::size_t{0});
+      window.resize(cn);
+      std::iota(window.begin(), window.end(), cb);
     }
     for (const std::size_t i : window) {
       const double ds = along(i);

@@ -29,7 +29,25 @@ void require_positive(const char* name, double v, const char* what) {
 }
 }  // namespace
 
+namespace {
+/// Everything of validate() but the layout of the parts (lay_out).
+void validate_values(const WorkpieceSpec& spec);
+}  // namespace
+
 void WorkpieceSpec::validate() const {
+  validate_values(*this);
+  // with one part without holes, build_workpiece's layout finds the one
+  // thing left to check (that the blank contains the part)
+  if (!holes.empty() || blank_holes || !others.empty()) (void)detail::lay_out(*this);
+}
+
+namespace {
+void validate_values(const WorkpieceSpec& spec) {
+  const geometry::Contour& part = spec.part;
+  const std::optional<geometry::Contour>& blank = spec.blank;
+  const double stock_mm = spec.stock_mm, wheel_radius_mm = spec.wheel_radius_mm;
+  const double chord_tolerance_mm = spec.chord_tolerance_mm;
+  const std::vector<CornerTip>& tips = spec.tips;
   if (part.segments.empty()) throw Error("workpiece: part has no segments: no contour to grind");
   require_positive("stock_mm", stock_mm, "stock allowance d_c in mm");
   require_positive("wheel_radius_mm", wheel_radius_mm, "wheel radius R_T in mm");
@@ -39,9 +57,21 @@ void WorkpieceSpec::validate() const {
         "workpiece: chord_tolerance_mm must be at most 0.1 mm (the stock itself is that thin), got {}",
         chord_tolerance_mm));
   if (blank && blank->segments.empty()) throw Error("workpiece: blank has no segments");
-  for (const geometry::Contour* c : {&part, blank ? &*blank : nullptr}) {
-    if (!c) continue;
-    const char* name = c == &part ? "part" : "blank";
+  std::vector<std::pair<const geometry::Contour*, std::string>> all;
+  const std::vector<PartRegion> regions = spec.regions();
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    const PartRegion& r = regions[i];
+    const std::string of = regions.size() == 1 ? std::string() : fmt::format(" of part {}", i + 1);
+    all.emplace_back(&r.part, regions.size() == 1 ? std::string("part") : fmt::format("part {}", i + 1));
+    if (r.blank) all.emplace_back(&*r.blank, "blank" + of);
+    for (std::size_t k = 0; k < r.holes.size(); ++k) all.emplace_back(&r.holes[k], fmt::format("hole {}{}", k + 1, of));
+    if (r.blank_holes)
+      for (std::size_t k = 0; k < r.blank_holes->size(); ++k)
+        all.emplace_back(&(*r.blank_holes)[k], fmt::format("blank hole {}{}", k + 1, of));
+  }
+  Vec2 all_lo(1e300, 1e300), all_hi(-1e300, -1e300);
+  for (const auto& [c, name] : all) {
+    if (c->segments.empty()) continue;  // lay_out names it
     const auto [lo, hi] = c->bounds();
     if (!lo.allFinite() || !hi.allFinite())
       throw Error(fmt::format("workpiece: the {} has a coordinate that is not a finite number", name));
@@ -57,6 +87,16 @@ void WorkpieceSpec::validate() const {
                               "{:.0f} mm (2^20) within which wheel positions are rounded to less than the "
                               "1e-9 mm to which the removal engines fit the path",
                               name, far, max_workpiece_coordinate_mm));
+    all_lo = all_lo.cwiseMin(lo);
+    all_hi = all_hi.cwiseMax(hi);
+  }
+  if (regions.size() > 1) {
+    const double size = std::max(all_hi.x() - all_lo.x(), all_hi.y() - all_lo.y());
+    if (!(size <= max_workpiece_size_mm))
+      throw Error(fmt::format("workpiece: the parts span {:.0f} mm, more than the {:.0f} mm the removal "
+                              "engines measure to their tolerances (a 1e-10 mm perturbation must stay far "
+                              "above the rounding of coordinates local to the parts)",
+                              size, max_workpiece_size_mm));
   }
   for (std::size_t i = 0; i < tips.size(); ++i) {
     const CornerTip& t = tips[i];
@@ -68,6 +108,7 @@ void WorkpieceSpec::validate() const {
                               t.design_angle_rad));
   }
 }
+}  // namespace
 
 namespace detail {
 
@@ -163,6 +204,8 @@ constexpr double tip_search_margin_mm = 1e-6;
 /// the nearest; more are searched in the part's tree.
 constexpr std::size_t near_scan_limit = 16;
 
+}  // namespace
+
 bool point_in_ring(const Ring& ring, const Vec2& p) {
   bool in = false;
   for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
@@ -176,6 +219,7 @@ bool point_in_ring(const Ring& ring, const Vec2& p) {
   return in;
 }
 
+namespace {
 /// Distance between segments a0–a1 and b0–b1 (0 when they cross).
 double segment_distance(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1) {
   const double o1 = cross(a1 - a0, b0 - a0), o2 = cross(a1 - a0, b1 - a0);
@@ -223,78 +267,40 @@ const ExactRegion& Workpiece::stock() const {
 }
 
 Workpiece build_workpiece(const WorkpieceSpec& spec) {
-  spec.validate();
+  validate_values(spec);
   Workpiece wp;
   wp.R = spec.wheel_radius_mm;
   wp.chord_mm = spec.chord_tolerance_mm;
-  wp.part = spec.part;
-  geometry::validate_closed(wp.part);
-  if (!wp.part.is_ccw()) wp.part = wp.part.reversed();
-  geometry::Contour blank;
-  if (spec.blank) {
-    blank = *spec.blank;
-    geometry::validate_closed(blank);
-    if (!blank.is_ccw()) blank = blank.reversed();
-  } else {
-    blank = dilate_mitred(wp.part, spec.stock_mm);
-  }
-  wp.part_ring = geometry::polygonize_outside(wp.part, wp.chord_mm);
-  wp.blank_ring = geometry::polygonize_outside(blank, wp.chord_mm);
-  const std::string blank_source = spec.blank ? spec.blank->source : std::string();
-  if (rings_apart(wp.part_ring, wp.blank_ring)) {
-    // the usual case: the boundaries keep apart, so the stock is the blank
-    // with the part as its hole, and no Boolean operation is needed (the
-    // exact region is built from these rings only if an engine asks for it)
-    const double a_part = ring_area(wp.part_ring), a_blank = ring_area(wp.blank_ring);
-    if (!point_in_ring(wp.blank_ring, wp.part_ring.front()))
-      throw Error(fmt::format("workpiece: the blank does not contain the part: {:.6f} mm² of the "
-                              "part lies outside it",
-                              point_in_ring(wp.part_ring, wp.blank_ring.front()) ? a_part - a_blank : a_part),
-                  {blank_source, 0, 0});
-    Ring hole(wp.part_ring.rbegin(), wp.part_ring.rend());
-    wp.stock_rings = {wp.blank_ring, std::move(hole)};
-    wp.stock_area = a_blank - a_part;
-  } else {
-    // the boundaries touch or cross: exact Booleans decide
-    try {
-      ExactRegion part = ExactRegion::polygon(wp.part_ring);
-      ExactRegion blank_r = ExactRegion::polygon(wp.blank_ring);
-      ExactRegion outside = part;
-      outside.difference(blank_r);
-      if (!outside.empty())
-        throw Error(fmt::format("workpiece: the blank does not contain the part: {:.6f} mm² of the "
-                                "part lies outside it",
-                                outside.area()),
-                    {blank_source, 0, 0});
-      blank_r.difference(part);
-      wp.stock_rings = blank_r.rings();
-      wp.stock_area = blank_r.area();
-      wp.stock_exact = std::make_shared<const ExactRegion>(std::move(blank_r));
-    } catch (const Error&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw Error(std::string("workpiece: ") + e.what());
-    }
-  }
+  Layout lay = lay_out(spec);
+  wp.contours = std::move(lay.contours);
+  wp.part_rings = std::move(lay.part_rings);
+  wp.blank_rings = std::move(lay.blank_rings);
+  wp.stock_rings = std::move(lay.stock_rings);
+  wp.stock_area = lay.stock_area;
+  wp.stock_exact = std::move(lay.stock_exact);
   if (!(wp.stock_area > 0.0)) throw Error("workpiece: the blank leaves no stock around the part");
   wp.tips = spec.tips;
   std::vector<Box> boxes(wp.tips.size());
   for (std::size_t i = 0; i < wp.tips.size(); ++i) boxes[i].add(wp.tips[i].q);
   wp.tip_tree.build(boxes);
-  for (const auto& s : wp.part.segments) wp.part_boxes.push_back(segment_box(s));
+  for (const geometry::Contour& c : wp.contours)
+    wp.segments.insert(wp.segments.end(), c.segments.begin(), c.segments.end());
+  for (const auto& s : wp.segments) wp.part_boxes.push_back(segment_box(s));
   wp.part_tree.build(wp.part_boxes);
   return wp;
 }
 
 bool Workpiece::in_part_ring(const Vec2& p) const {
-  const Ring& ring = part_ring;
-  if (ring.empty()) return false;
+  if (part_rings.empty() || part_rings.front().empty()) return false;
   if (part_ring_tree.empty()) {
-    std::vector<Box> boxes(ring.size());
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-      boxes[i].add(ring[i]);
-      boxes[i].add(ring[(i + ring.size() - 1) % ring.size()]);
-    }
+    std::vector<Box> boxes;
+    for (const Ring& ring : part_rings)
+      for (std::size_t i = 0; i < ring.size(); ++i) {
+        part_ring_edges.emplace_back(ring[i], ring[(i + ring.size() - 1) % ring.size()]);
+        boxes.emplace_back();
+        boxes.back().add(ring[i]);
+        boxes.back().add(ring[(i + ring.size() - 1) % ring.size()]);
+      }
     part_ring_tree.build(boxes);
   }
   // an edge can flip the parity only if its y range holds p.y and it reaches
@@ -307,9 +313,7 @@ bool Workpiece::in_part_ring(const Vec2& p) const {
   bool in = false;
   part_ring_tree.query(reaches, [&](int i) {
     // the test of point_in_ring, on the same pair of vertices
-    const std::size_t k = static_cast<std::size_t>(i);
-    const Vec2& a = ring[k];
-    const Vec2& b = ring[(k + ring.size() - 1) % ring.size()];
+    const auto& [a, b] = part_ring_edges[static_cast<std::size_t>(i)];
     if ((a.y() > p.y()) != (b.y() > p.y())) {
       const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
       if (x > p.x()) in = !in;
@@ -398,7 +402,7 @@ Vec2 CycleGeometry::nearest_near(const Vec2& p, double& best) const {
   Vec2 q(1e300, 1e300);
   auto consider = [&](int i) {
     ++segments_tested_;
-    const Vec2 x = wp.part.segments[static_cast<std::size_t>(i)].nearest_point(p);
+    const Vec2 x = wp.segments[static_cast<std::size_t>(i)].nearest_point(p);
     const double d = (x - p).squaredNorm();
     if (d < best) {
       best = d;
@@ -510,6 +514,8 @@ class LocalFrameEngine final : public Engine {
     for (std::vector<Vec2>& r : fs.remaining_rings) translate(r, origin_);
     translate(fs.part_polygon, origin_);
     translate(fs.blank_polygon, origin_);
+    for (std::vector<Vec2>& r : fs.part_rings) translate(r, origin_);
+    for (std::vector<Vec2>& r : fs.blank_rings) translate(r, origin_);
     return fs;
   }
   EngineKind kind() const override { return local_->kind(); }
@@ -519,10 +525,15 @@ class LocalFrameEngine final : public Engine {
   Vec2 origin_;
 };
 
-/// The origin of the part's local frame: the centre of its bounding box,
-/// rounded to whole millimetres.
-Vec2 local_origin(const geometry::Contour& part) {
-  const auto [lo, hi] = part.bounds();
+/// The origin of the parts' local frame: the centre of the bounding box of
+/// their outer contours, rounded to whole millimetres.
+Vec2 local_origin(const WorkpieceSpec& spec) {
+  auto [lo, hi] = spec.part.bounds();
+  for (const PartRegion& r : spec.others) {
+    const auto [l, h] = r.part.bounds();
+    lo = lo.cwiseMin(l);
+    hi = hi.cwiseMax(h);
+  }
   return Vec2(std::round(0.5 * (lo.x() + hi.x())), std::round(0.5 * (lo.y() + hi.y())));
 }
 }  // namespace
@@ -533,10 +544,19 @@ std::unique_ptr<Engine> make_engine(EngineKind kind, const WorkpieceSpec& spec) 
     // the engines' tolerances are absolute (mm): they work in coordinates
     // local to the part, so a part far from the machine's origin is ground
     // exactly like the same part at the origin
-    const Vec2 origin = local_origin(spec.part);
+    const Vec2 origin = local_origin(spec);
     WorkpieceSpec local = spec;
-    local.part = translated(spec.part, -origin);
-    if (spec.blank) local.blank = translated(*spec.blank, -origin);
+    auto local_region = [&](geometry::Contour& part, std::optional<geometry::Contour>& blank,
+                            std::vector<geometry::Contour>& holes,
+                            std::optional<std::vector<geometry::Contour>>& blank_holes) {
+      part = translated(part, -origin);
+      if (blank) blank = translated(*blank, -origin);
+      for (geometry::Contour& h : holes) h = translated(h, -origin);
+      if (blank_holes)
+        for (geometry::Contour& h : *blank_holes) h = translated(h, -origin);
+    };
+    local_region(local.part, local.blank, local.holes, local.blank_holes);
+    for (PartRegion& r : local.others) local_region(r.part, r.blank, r.holes, r.blank_holes);
     for (CornerTip& t : local.tips) t.q -= origin;
     Workpiece wp = build_workpiece(local);
     wp.origin = origin;
