@@ -20,7 +20,6 @@
 // the exact Booleans it always had.
 #include "common.hpp"
 
-#include <glassgrind/geometry/intersect.hpp>
 
 #include <fmt/format.h>
 
