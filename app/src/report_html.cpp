@@ -9,6 +9,7 @@
 #include <glassgrind/app/report_html.hpp>
 #include <glassgrind/geometry/error.hpp>
 #include <glassgrind/geometry/file.hpp>
+#include <glassgrind/render/report.hpp>
 
 #include <fmt/format.h>
 
@@ -135,14 +136,30 @@ render::HtmlTable expectation_table(const std::vector<CheckRow>& rows) {
 
 }  // namespace
 
+/// The stems of the pages, in the order report.html shows them: render's page
+/// kinds (corners as "corner"), with compare before the summary.
+const std::vector<std::string>& page_stems() {
+  static const std::vector<std::string> stems = [] {
+    std::vector<std::string> v;
+    for (const render::PageKind k : render::all_page_kinds()) {
+      if (k == render::PageKind::summary) v.emplace_back("compare");
+      v.emplace_back(k == render::PageKind::corners ? "corner" : std::string(render::to_string(k)));
+    }
+    return v;
+  }();
+  return stems;
+}
+
 bool is_page_file_name(const std::string& name) {
-  static const std::regex page_name(R"((path|kinematics|depth|radii|deviation|summary|compare|servo|corner-\d+)\.png)");
-  return std::regex_match(name, page_name);
+  static const std::regex corner_page(R"(corner-\d+\.png)");
+  if (std::regex_match(name, corner_page)) return true;
+  const auto& stems = page_stems();
+  return std::any_of(stems.begin(), stems.end(),
+                     [&](const std::string& stem) { return stem != "corner" && name == stem + ".png"; });
 }
 
 std::vector<std::string> page_files_in(const fs::path& dir) {
-  static const std::vector<std::string> order = {"path", "corner", "kinematics", "servo", "depth",
-                                                 "radii", "deviation", "compare", "summary"};
+  const std::vector<std::string>& order = page_stems();
   auto rank = [&](const std::string& name) {
     const std::string stem = name.substr(0, std::min(name.find('-'), name.find('.')));
     const long n = stem == "corner" ? std::strtol(name.c_str() + 7, nullptr, 10) : 0;

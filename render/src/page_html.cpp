@@ -156,6 +156,9 @@ std::string page_caption(std::string_view name) {
            "dashed, corners shaded (paper Fig 11)";
   if (name == "servo.png")
     return "Following error of each axis and contour error against time, and the contour error over each transition";
+  if (name == "process.png")
+    return "The process model along the path: Q'w, h_eq and h_m, F_n and F_t, and P, corners shaded, chipping "
+           "thresholds dashed";
   if (name == "depth.png") return "h_eq and a_e along the path with d_c dashed, and a close-up of each corner";
   if (name == "radii.png") return "R and r against θ1 (paper Fig 4, eqs 13 and 14) with each corner's θ1 marked";
   if (name == "deviation.png") return "Undercut and overcut along the part contour, and a close-up of each corner tip";
