@@ -59,7 +59,7 @@ def test_a_folder_written_by_the_module_has_the_commands_report_json(curtain_wal
     assert without_timing(on_disk) == without_timing(cli_report)
     assert sorted(p.name for p in out.iterdir()) == sorted(
         [f"{kind}{suffix}.csv.zst" for kind in ("samples", "deviation") for suffix in ("", "-pivot", "-extend")]
-        + ["wheel.ngc", "wheel-pivot.ngc", "wheel-extend.ngc", "report.json"])
+        + ["wheel.ngc", "wheel-pivot.ngc", "wheel-extend.ngc", "report.json", "report.html"])
 
 
 
