@@ -174,4 +174,26 @@ void classify_contours(std::vector<PartContour>& contours) {
   }
 }
 
+std::string contour_note(const geometry::Contour& c) {
+  return fmt::format("{} elements, {}, enclosing {:.1f} mm^2", c.segments.size(),
+                     c.is_ccw() ? "counter-clockwise" : "clockwise", std::abs(c.signed_area_mm2()));
+}
+
+void classify_and_note(std::vector<PartContour>& contours, std::string_view what,
+                       std::vector<std::string>& notes) {
+  classify_contours(contours);
+  std::size_t parts = 0;
+  for (const PartContour& pc : contours) parts += pc.kind == ContourKind::part ? 1 : 0;
+  const std::size_t holes = contours.size() - parts;
+  notes.push_back(fmt::format("{} {}: {} part{}, {} hole{}", contours.size(), what, parts, parts == 1 ? "" : "s",
+                              holes, holes == 1 ? "" : "s"));
+  for (std::size_t k = 0; k < contours.size(); ++k) {
+    const PartContour& pc = contours[k];
+    notes.push_back(fmt::format("contour {} (line {}): {}{}, {}", k + 1, pc.contour.location_of(0).line,
+                                to_string(pc.kind),
+                                pc.parent >= 0 ? fmt::format(" of contour {}", pc.parent + 1) : std::string(),
+                                contour_note(pc.contour)));
+  }
+}
+
 }  // namespace glassgrind::planner

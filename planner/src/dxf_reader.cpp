@@ -1198,21 +1198,7 @@ DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOption
     if (largest_gap > 0.0)
       out.notes.push_back(fmt::format("joints closed up to {:.2g} mm apart (chain tolerance {} mm)",
                                       largest_gap, tol));
-    classify_contours(out.contours);
-    std::size_t parts = 0;
-    for (const PartContour& pc : out.contours) parts += pc.kind == ContourKind::part ? 1 : 0;
-    out.notes.push_back(fmt::format("{} closed loops: {} part{}, {} hole{}", out.contours.size(),
-                                    parts, parts == 1 ? "" : "s", out.contours.size() - parts,
-                                    out.contours.size() - parts == 1 ? "" : "s"));
-    for (std::size_t k = 0; k < out.contours.size(); ++k) {
-      const PartContour& pc = out.contours[k];
-      out.notes.push_back(fmt::format(
-          "contour {} (line {}): {}{}, {} elements, {}, enclosing {:.1f} mm^2", k + 1,
-          pc.contour.location_of(0).line, to_string(pc.kind),
-          pc.parent >= 0 ? fmt::format(" of contour {}", pc.parent + 1) : std::string(),
-          pc.contour.segments.size(), pc.contour.is_ccw() ? "counter-clockwise" : "clockwise",
-          std::abs(pc.contour.signed_area_mm2())));
-    }
+    classify_and_note(out.contours, "closed loops", out.notes);
     // `contour` is the largest loop, as with one loop
     const std::size_t largest = static_cast<std::size_t>(
         std::find(order.begin(), order.end(), std::size_t{0}) - order.begin());
@@ -1234,10 +1220,7 @@ DxfDrawing read_dxf(std::string_view text, std::string filename, const DxfOption
   geometry::validate_closed(chosen.contour);
   out.contour = std::move(chosen.contour);
   out.curves = std::move(chosen.curves);
-  out.notes.push_back(fmt::format("contour: {} elements, {}, enclosing {:.1f} mm^2",
-                                  out.contour.segments.size(),
-                                  out.contour.is_ccw() ? "counter-clockwise" : "clockwise",
-                                  std::abs(out.contour.signed_area_mm2())));
+  out.notes.push_back(fmt::format("contour: {}", contour_note(out.contour)));
   out.contours.push_back({out.contour, out.curves, ContourKind::part, -1});
   return out;
 }

@@ -879,10 +879,7 @@ GcodeProgram read_gcode(std::string_view text, std::string filename,
     out.contour.source = r.file();
     geometry::validate_closed(out.contour);
     out.curves = std::move(r.curves);
-    out.notes.push_back(fmt::format("contour: {} elements, {}, enclosing {:.1f} mm^2",
-                                    out.contour.segments.size(),
-                                    out.contour.is_ccw() ? "counter-clockwise" : "clockwise",
-                                    std::abs(out.contour.signed_area_mm2())));
+    out.notes.push_back(fmt::format("contour: {}", contour_note(out.contour)));
     out.contours.push_back({out.contour, out.curves, ContourKind::part, -1});
     return out;
   }
@@ -904,21 +901,7 @@ GcodeProgram read_gcode(std::string_view text, std::string filename,
       }
     out.contours.push_back(std::move(pc));
   }
-  classify_contours(out.contours);
-  std::size_t parts = 0;
-  for (const PartContour& pc : out.contours) parts += pc.kind == ContourKind::part ? 1 : 0;
-  out.notes.push_back(fmt::format("{} contours: {} part{}, {} hole{}", out.contours.size(), parts,
-                                  parts == 1 ? "" : "s", out.contours.size() - parts,
-                                  out.contours.size() - parts == 1 ? "" : "s"));
-  for (std::size_t k = 0; k < out.contours.size(); ++k) {
-    const PartContour& pc = out.contours[k];
-    out.notes.push_back(fmt::format(
-        "contour {} (line {}): {}{}, {} elements, {}, enclosing {:.1f} mm^2", k + 1,
-        pc.contour.location_of(0).line, to_string(pc.kind),
-        pc.parent >= 0 ? fmt::format(" of contour {}", pc.parent + 1) : std::string(),
-        pc.contour.segments.size(), pc.contour.is_ccw() ? "counter-clockwise" : "clockwise",
-        std::abs(pc.contour.signed_area_mm2())));
-  }
+  classify_and_note(out.contours, "contours", out.notes);
   const auto first_part = std::find_if(out.contours.begin(), out.contours.end(), [](const PartContour& pc) {
     return pc.kind == ContourKind::part;
   });

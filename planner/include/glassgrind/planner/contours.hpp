@@ -11,6 +11,7 @@
 #include <glassgrind/geometry/biarc.hpp>
 #include <glassgrind/geometry/contour.hpp>
 
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -41,6 +42,15 @@ inline constexpr double contour_touch_tolerance_mm = 1e-3;
 /// or come within contour_touch_tolerance_mm of each other, and at the first
 /// move of a contour nested two deep (an island in a hole).
 void classify_contours(std::vector<PartContour>& contours);
+
+/// The readers' note on one contour: "N elements, counter-clockwise,
+/// enclosing A mm^2".
+std::string contour_note(const geometry::Contour& c);
+
+/// classify_contours, then the readers' notes: "<n> <what>: p parts, h
+/// holes" and a line per contour with its first line, kind and contour_note.
+void classify_and_note(std::vector<PartContour>& contours, std::string_view what,
+                       std::vector<std::string>& notes);
 
 /// The contour's source location: its first move.
 SourceLocation first_move_of(const geometry::Contour& c);
