@@ -10,6 +10,7 @@
 // chord tolerance. Nesting is then decided by one point of each contour
 // (which is inside or outside the other as a whole, since they do not cross),
 // by the even-odd rule on the other's fine polygon.
+#include <glassgrind/geometry/box.hpp>
 #include <glassgrind/geometry/intersect.hpp>
 #include <glassgrind/planner/contours.hpp>
 
@@ -32,14 +33,6 @@ constexpr double touch_chord_tolerance_mm = 1e-5;
 
 std::string describe(const Vec2& p) { return fmt::format("({:.4f}, {:.4f})", p.x(), p.y()); }
 
-struct Box {
-  Vec2 lo, hi;
-  bool near(const Vec2& p, double pad) const {
-    return p.x() >= lo.x() - pad && p.x() <= hi.x() + pad && p.y() >= lo.y() - pad &&
-           p.y() <= hi.y() + pad;
-  }
-};
-
 /// Even-odd test of p against a closed polygon.
 bool inside(const std::vector<Vec2>& poly, const Vec2& p) {
   bool in = false;
@@ -55,27 +48,15 @@ bool inside(const std::vector<Vec2>& poly, const Vec2& p) {
 
 struct Prepared {
   std::vector<Vec2> poly;
-  std::vector<Box> boxes;  // per segment, from its own polygon
-  Box box;
+  std::vector<geometry::Box2> boxes;  // per segment, from its own polygon
+  geometry::Box2 box;
 };
 
 Prepared prepare(const Contour& c) {
   Prepared p;
   p.poly = geometry::polygonize(c, touch_chord_tolerance_mm);
-  p.box = {p.poly.front(), p.poly.front()};
-  for (const Vec2& v : p.poly) {
-    p.box.lo = p.box.lo.cwiseMin(v);
-    p.box.hi = p.box.hi.cwiseMax(v);
-  }
-  for (const auto& s : c.segments) {
-    const auto pts = geometry::polygonize(s, touch_chord_tolerance_mm);
-    Box b{pts.front(), pts.front()};
-    for (const Vec2& v : pts) {
-      b.lo = b.lo.cwiseMin(v);
-      b.hi = b.hi.cwiseMax(v);
-    }
-    p.boxes.push_back(b);
-  }
+  p.box = geometry::box_of(p.poly);
+  for (const auto& s : c.segments) p.boxes.push_back(geometry::box_of(geometry::polygonize(s, touch_chord_tolerance_mm)));
   return p;
 }
 
@@ -85,9 +66,9 @@ std::pair<double, Vec2> nearest(const Prepared& from, const Contour& to, const P
                                 double limit_mm) {
   std::pair<double, Vec2> best{limit_mm, Vec2::Zero()};
   for (const Vec2& v : from.poly) {
-    if (!to_p.box.near(v, limit_mm)) continue;
+    if (!geometry::padded(to_p.box, limit_mm).contains(v)) continue;
     for (std::size_t k = 0; k < to.segments.size(); ++k) {
-      if (!to_p.boxes[k].near(v, best.first)) continue;
+      if (!geometry::padded(to_p.boxes[k], best.first).contains(v)) continue;
       const double d = to.segments[k].distance_to(v);
       if (d < best.first) best = {d, v};
     }
@@ -118,10 +99,7 @@ void classify_contours(std::vector<PartContour>& contours) {
     for (std::size_t i = 0; i < j; ++i) {
       const Contour& a = contours[i].contour;
       const Contour& b = contours[j].contour;
-      if ((prep[j].box.lo.x() > prep[i].box.hi.x() + contour_touch_tolerance_mm ||
-           prep[j].box.hi.x() < prep[i].box.lo.x() - contour_touch_tolerance_mm ||
-           prep[j].box.lo.y() > prep[i].box.hi.y() + contour_touch_tolerance_mm ||
-           prep[j].box.hi.y() < prep[i].box.lo.y() - contour_touch_tolerance_mm))
+      if (!geometry::padded(prep[j].box, contour_touch_tolerance_mm).intersects(prep[i].box))
         continue;  // far apart
       for (std::size_t sb = 0; sb < b.segments.size(); ++sb)
         for (std::size_t sa = 0; sa < a.segments.size(); ++sa) {
@@ -155,7 +133,7 @@ void classify_contours(std::vector<PartContour>& contours) {
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 probe = contours[i].contour.segments.front().start;
     for (std::size_t j = 0; j < n; ++j) {
-      if (j == i || !prep[j].box.near(probe, 0) || !inside(prep[j].poly, probe)) continue;
+      if (j == i || !prep[j].box.contains(probe) || !inside(prep[j].poly, probe)) continue;
       ++depth[i];
       // the immediate container is the smallest one around it
       if (parent[i] < 0 || area[j] < area[static_cast<std::size_t>(parent[i])])

@@ -23,6 +23,7 @@
 // is computed between the path's moves and the contour's exact segments: the
 // points of each side (arcs polygonised within clearance_chord_tolerance_mm)
 // against the other's exact segments, plus crossings.
+#include <glassgrind/geometry/box.hpp>
 #include <glassgrind/geometry/intersect.hpp>
 #include <glassgrind/planner/plan.hpp>
 
@@ -49,28 +50,15 @@ constexpr int max_lead_halvings = 12;
 /// where the last one ended.
 constexpr double min_rapid_length_mm = 1e-6;
 
-struct Box {
-  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
-  bool near(const Box& o, double pad) const {
-    return o.lo.x() <= hi.x() + pad && o.hi.x() >= lo.x() - pad && o.lo.y() <= hi.y() + pad &&
-           o.hi.y() >= lo.y() - pad;
-  }
-  bool near(const Vec2& p, double pad) const { return near(Box{p, p}, pad); }
-};
-
 struct Piece {
   Segment seg;
   std::vector<Vec2> pts;
-  Box box;
+  geometry::Box2 box;
 };
 
 Piece piece_of(const Segment& s) {
   Piece p{s, geometry::polygonize(s, clearance_chord_tolerance_mm), {}};
-  p.box = {p.pts.front(), p.pts.front()};
-  for (const Vec2& v : p.pts) {
-    p.box.lo = p.box.lo.cwiseMin(v);
-    p.box.hi = p.box.hi.cwiseMax(v);
-  }
+  p.box = geometry::box_of(p.pts);
   return p;
 }
 
@@ -88,7 +76,7 @@ std::pair<double, Vec2> nearest(const std::vector<Piece>& a, const std::vector<P
   std::pair<double, Vec2> best{limit_mm, Vec2::Zero()};
   for (const Piece& pa : a)
     for (const Piece& pb : b) {
-      if (!pa.box.near(pb.box, best.first)) continue;
+      if (!geometry::padded(pa.box, best.first).intersects(pb.box)) continue;
       if (const auto x = geometry::intersect_segments(pa.seg, pb.seg, clearance_chord_tolerance_mm);
           !x.empty())
         return {0.0, x.front()};

@@ -97,7 +97,7 @@ Image render_process_page(const sim::RunResult& run, const ReportOptions& option
     return page.render();
   }
   // the first sample places the wheel and has no cycle before it
-  const std::vector<double> x = smp.s_mm;
+  const std::vector<double>& x = smp.s_mm;
   std::vector<double> q_w = series_of(s, [](const process::CycleQuantities& q) { return q.q_w_mm2_per_s; });
   q_ax.plot(x, q_w, "Q'_{w}", palette::blue).mark_clipped = true;
   finish_panel(q_ax, run, q_w, "mm²/s", "Q'w");
